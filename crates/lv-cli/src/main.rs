@@ -63,15 +63,22 @@ enum Command {
         /// Explicit changes, comma-separated.
         #[arg(long, allow_hyphen_values = true)]
         values: Option<String>,
-        /// Degrees of freedom: 6 or 3.
-        #[arg(long, default_value_t = 6)]
-        dof: u8,
-        /// Worker threads (default: one per core).
-        #[arg(long, default_value_t = 0)]
-        threads: usize,
-        /// Output folder.
-        #[arg(long, default_value = "lvs-output")]
-        out: PathBuf,
+        #[command(flatten)]
+        study: commands::study::StudyFlags,
+    },
+    /// Monte Carlo dispersions drawn from the mission's [dispersions]: writes mc.csv and
+    /// mc_summary.json.
+    Mc {
+        /// Mission TOML file.
+        mission: Option<PathBuf>,
+        /// Number of samples (the nominal, sample 0, is run besides).
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Seed: sample i's draws depend on (seed, i) alone.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        study: commands::study::StudyFlags,
     },
     /// Report the Earth models at the launch site.
     Site {
@@ -131,9 +138,7 @@ fn main() -> ExitCode {
             to,
             steps,
             values,
-            dof,
-            threads,
-            out,
+            study,
         } => commands::sweep::run(commands::sweep::SweepArgs {
             mission: mission.as_deref(),
             param: param.as_deref(),
@@ -142,10 +147,14 @@ fn main() -> ExitCode {
             to,
             steps,
             values: values.as_deref(),
-            dof,
-            threads,
-            out: &out,
+            study: &study,
         }),
+        Command::Mc {
+            mission,
+            samples,
+            seed,
+            study,
+        } => commands::mc::run(mission.as_deref(), samples, seed, &study),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
         Command::Params { mission } => commands::params::run(mission.as_deref()),
         Command::Atmosphere {

@@ -332,6 +332,64 @@ impl ParamError {
     }
 }
 
+/// The distribution of a parameter's change from nominal, in the parameter's unit
+/// (validated: finite, σ > 0, min < max).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Distribution {
+    /// Normal.
+    Normal {
+        /// Mean change.
+        mean: f64,
+        /// Standard deviation.
+        sigma: f64,
+    },
+    /// Uniform on `[min, max]`.
+    Uniform {
+        /// Smallest change.
+        min: f64,
+        /// Largest change.
+        max: f64,
+    },
+    /// Normal redrawn until it falls in `[min, max]`; `min <= mean <= max` and
+    /// `max - min >= sigma`, so at least a third of the draws are accepted.
+    TruncatedNormal {
+        /// Mean change before truncation.
+        mean: f64,
+        /// Standard deviation before truncation.
+        sigma: f64,
+        /// Smallest change.
+        min: f64,
+        /// Largest change.
+        max: f64,
+    },
+}
+
+/// One Monte Carlo dispersion: a parameter and the distribution of its change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dispersion {
+    /// The parameter.
+    pub param: Parameter,
+    /// Its change from nominal.
+    pub distribution: Distribution,
+}
+
+impl Dispersion {
+    /// Column name for the drawn change, with its unit: `stage1_isp_delta_pct`,
+    /// `glow_delta_kg`, or `<key path>_delta` for a key path (whose name carries the unit).
+    pub fn column_name(&self) -> String {
+        match &self.param {
+            Parameter::Named(p) => {
+                let unit = match p.unit() {
+                    "%" => "pct",
+                    u => u,
+                };
+                format!("{}_delta_{unit}", p.name())
+            }
+            Parameter::Path(k) => format!("{k}_delta"),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

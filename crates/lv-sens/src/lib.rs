@@ -1,19 +1,21 @@
 //! lv-sens: sensitivity studies on lvs missions.
 //!
 //! Three parts with one job each:
-//! - [`cases`]: the case generator (one-at-a-time grids) turns a nominal mission and a
-//!   list of parameter changes into numbered cases, case 0 being the nominal;
+//! - the case generators, [`cases`] (one-at-a-time grids) and [`monte_carlo`] (samples
+//!   drawn from the mission's dispersions), turn a nominal mission and parameter changes
+//!   into numbered cases, case 0 being the nominal;
 //! - [`executor`]: runs cases on a rayon pool, each case building its own perturbed
 //!   mission from the document (it never reaches into the integrator), a failing case
 //!   becoming a record with its status rather than an abort;
-//! - [`record`]: one record per case, emitted in case order whatever the thread count.
-//!
-//! Monte Carlo sampling, resume and progress reporting follow in the sensitivity issue.
+//! - [`record`]: one record per case, emitted in case order whatever the thread count, and
+//!   its CSV row.
 
 pub mod cases;
 pub mod executor;
+pub mod monte_carlo;
 pub mod record;
 
-pub use cases::{oat_cases, Case};
-pub use executor::{run_cases, ExecutorOptions};
+pub use cases::{oat_cases, Case, CaseSource};
+pub use executor::{run_case, run_cases, ExecutorError, ExecutorOptions, FlightHook, Hooks};
+pub use monte_carlo::MonteCarlo;
 pub use record::{CaseRecord, InsertionRecord};

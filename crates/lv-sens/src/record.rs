@@ -1,7 +1,8 @@
-//! One record per case, and the sweep CSV row.
+//! One record per case, and the `sweep.csv` and `mc.csv` rows.
 
 use lv_core::flight::{Flight, FlightStatus};
 use lv_core::mission::Target;
+use lv_core::params::Dispersion;
 
 /// The insertion quantities a study compares.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +25,18 @@ pub struct InsertionRecord {
     pub ecc: f64,
 }
 
+/// Names of the [`InsertionRecord`] columns, in CSV order.
+pub const INSERTION_COLUMNS: [&str; 8] = [
+    "t_insertion_s",
+    "alt_m",
+    "v_inertial_mps",
+    "gamma_inertial_deg",
+    "inclination_deg",
+    "perigee_alt_m",
+    "apogee_alt_m",
+    "ecc",
+];
+
 impl InsertionRecord {
     /// From a flight that reached final-stage burnout.
     pub fn from_flight(f: &Flight) -> Option<Self> {
@@ -39,6 +52,20 @@ impl InsertionRecord {
             ecc: i.elements.eccentricity,
         })
     }
+
+    /// The values in [`INSERTION_COLUMNS`] order.
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.t_insertion_s,
+            self.alt_m,
+            self.v_inertial_mps,
+            self.gamma_inertial_deg,
+            self.inclination_deg,
+            self.perigee_alt_m,
+            self.apogee_alt_m,
+            self.ecc,
+        ]
+    }
 }
 
 /// The result of one case.
@@ -46,19 +73,19 @@ impl InsertionRecord {
 pub struct CaseRecord {
     /// Case number.
     pub index: usize,
-    /// Parameter name or key path (`nominal` for case 0).
-    pub param: String,
-    /// Change from nominal, in the parameter's unit.
-    pub delta: f64,
-    /// The changed field's value (NaN when the change could not be applied).
-    pub value: f64,
+    /// Parameter name or key path of an OAT case, `nominal`, or `sample`.
+    pub label: String,
+    /// The changes from nominal, in the parameters' units (empty for the nominal).
+    pub deltas: Vec<f64>,
+    /// The changed fields' values (NaN where a change could not be applied).
+    pub values: Vec<f64>,
     /// `orbit`, `suborbital`, `impact`, `diverged` or `invalid`.
     pub status: String,
     /// Why, when the case failed.
     pub reason: String,
     /// Insertion quantities, when the last stage burnt out.
     pub insertion: Option<InsertionRecord>,
-    /// Injection accuracy limits, for `within_limits`.
+    /// Target orbit and injection accuracy limits, for `within_limits`.
     pub target: Option<Target>,
 }
 
@@ -66,9 +93,9 @@ impl CaseRecord {
     /// A record from a flight.
     pub fn from_flight(
         index: usize,
-        param: String,
-        delta: f64,
-        value: f64,
+        label: String,
+        deltas: Vec<f64>,
+        values: Vec<f64>,
         f: &Flight,
         target: Option<Target>,
     ) -> Self {
@@ -78,9 +105,9 @@ impl CaseRecord {
         };
         Self {
             index,
-            param,
-            delta,
-            value,
+            label,
+            deltas,
+            values,
             status: f.status.name().to_string(),
             reason,
             insertion: InsertionRecord::from_flight(f),
@@ -92,74 +119,113 @@ impl CaseRecord {
 /// Header of `sweep.csv`.
 pub const SWEEP_COLUMNS: &str = "case,param,delta,value,status,t_insertion_s,alt_m,v_inertial_mps,gamma_inertial_deg,inclination_deg,perigee_alt_m,apogee_alt_m,ecc,d_alt_m,d_alt_pct,d_v_mps,d_incl_deg,within_limits,reason";
 
-/// Deltas of a case against the nominal: (Δalt m, Δalt %, Δv m/s, Δi deg, within limits).
-pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<(f64, f64, f64, f64, bool)> {
-    let i = r.insertion.as_ref()?;
-    let d_alt = i.alt_m - nominal.alt_m;
-    let d_incl = i.inclination_deg - nominal.inclination_deg;
-    let within = r.target.is_some_and(|t| {
-        d_alt.abs() <= t.altitude_tolerance_m
-            && d_incl.abs() <= t.inclination_tolerance_rad.to_degrees()
-    });
-    Some((
-        d_alt,
-        100.0 * d_alt / nominal.alt_m,
-        i.v_inertial_mps - nominal.v_inertial_mps,
-        d_incl,
-        within,
-    ))
+/// Differences of a case from the nominal, and the accuracy check against the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deltas {
+    /// Altitude change, m.
+    pub d_alt_m: f64,
+    /// Altitude change, per cent of the nominal's.
+    pub d_alt_pct: f64,
+    /// Inertial speed change, m/s.
+    pub d_v_mps: f64,
+    /// Inclination change, deg.
+    pub d_incl_deg: f64,
+    /// Altitude and inclination within the injection accuracy limits of the target orbit
+    /// (false when the mission has no target).
+    pub within_limits: bool,
 }
 
-/// One `sweep.csv` row (floats in round-trip form; empty fields where there is no value).
-pub fn csv_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> String {
-    let f = |v: f64| {
-        if v.is_finite() {
-            v.to_string()
-        } else {
-            String::new()
-        }
-    };
-    let mut row = format!(
-        "{},{},{},{},{}",
-        r.index,
-        r.param,
-        f(r.delta),
-        f(r.value),
-        r.status
-    );
+/// Deltas of a case against the nominal; `None` when the case has no insertion.
+pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
+    let i = r.insertion.as_ref()?;
+    let d_alt_m = i.alt_m - nominal.alt_m;
+    let within_limits = r.target.is_some_and(|t| {
+        (i.alt_m - t.altitude_m).abs() <= t.altitude_tolerance_m
+            && (i.inclination_deg - t.inclination_rad.to_degrees()).abs()
+                <= t.inclination_tolerance_rad.to_degrees()
+    });
+    Some(Deltas {
+        d_alt_m,
+        d_alt_pct: 100.0 * d_alt_m / nominal.alt_m,
+        d_v_mps: i.v_inertial_mps - nominal.v_inertial_mps,
+        d_incl_deg: i.inclination_deg - nominal.inclination_deg,
+        within_limits,
+    })
+}
+
+/// A float in Rust's shortest round-trip form; empty when not finite.
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        v.to_string()
+    } else {
+        String::new()
+    }
+}
+
+/// The columns shared by both files: insertion record, deltas, `within_limits`, reason.
+fn push_results(row: &mut String, r: &CaseRecord, nominal: Option<&InsertionRecord>) {
     match &r.insertion {
         Some(i) => {
-            for v in [
-                i.t_insertion_s,
-                i.alt_m,
-                i.v_inertial_mps,
-                i.gamma_inertial_deg,
-                i.inclination_deg,
-                i.perigee_alt_m,
-                i.apogee_alt_m,
-                i.ecc,
-            ] {
+            for v in i.values() {
                 row.push(',');
-                row.push_str(&f(v));
+                row.push_str(&num(v));
             }
         }
         None => row.push_str(",,,,,,,,"),
     }
     match nominal.and_then(|n| deltas(r, n)) {
-        Some((d_alt, d_pct, d_v, d_i, within)) => {
-            row.push_str(&format!(
-                ",{},{},{},{},{}",
-                f(d_alt),
-                f(d_pct),
-                f(d_v),
-                f(d_i),
-                within
-            ));
-        }
+        Some(d) => row.push_str(&format!(
+            ",{},{},{},{},{}",
+            num(d.d_alt_m),
+            num(d.d_alt_pct),
+            num(d.d_v_mps),
+            num(d.d_incl_deg),
+            d.within_limits
+        )),
         None => row.push_str(",,,,,false"),
     }
     row.push(',');
     // Reasons are free text: quote them.
     row.push_str(&format!("\"{}\"", r.reason.replace('"', "'")));
+}
+
+/// One `sweep.csv` row (empty fields where there is no value).
+pub fn csv_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> String {
+    let mut row = format!(
+        "{},{},{},{},{}",
+        r.index,
+        r.label,
+        num(r.deltas.first().copied().unwrap_or(0.0)),
+        num(r.values.first().copied().unwrap_or(f64::NAN)),
+        r.status
+    );
+    push_results(&mut row, r, nominal);
+    row
+}
+
+/// Header of `mc.csv`: `sample,status`, one column per dispersed parameter, then the
+/// insertion record, the deltas from the nominal, `within_limits` and `reason`.
+pub fn mc_columns(dispersions: &[Dispersion]) -> String {
+    let mut h = String::from("sample,status");
+    for d in dispersions {
+        h.push(',');
+        h.push_str(&d.column_name());
+    }
+    for c in INSERTION_COLUMNS {
+        h.push(',');
+        h.push_str(c);
+    }
+    h.push_str(",d_alt_m,d_alt_pct,d_v_mps,d_incl_deg,within_limits,reason");
+    h
+}
+
+/// One `mc.csv` row with `n_params` drawn changes (zeros for the nominal, sample 0).
+pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize) -> String {
+    let mut row = format!("{},{}", r.index, r.status);
+    for j in 0..n_params {
+        row.push(',');
+        row.push_str(&num(r.deltas.get(j).copied().unwrap_or(0.0)));
+    }
+    push_results(&mut row, r, nominal);
     row
 }

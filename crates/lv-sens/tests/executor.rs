@@ -5,7 +5,7 @@ use lv_core::mission::MissionDocument;
 use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases};
 use lv_sens::record::{csv_row, InsertionRecord};
-use lv_sens::{run_cases, CaseRecord, ExecutorOptions};
+use lv_sens::{run_cases, CaseRecord, ExecutorOptions, Hooks};
 
 fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<CaseRecord>) {
     let doc = MissionDocument::default_mission().unwrap();
@@ -16,10 +16,12 @@ fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<C
     run_cases(
         &doc,
         &cases,
+        0,
         ExecutorOptions {
             dof: Dof::Three,
             threads,
         },
+        Hooks::default(),
         |r| {
             if r.index == 0 {
                 nominal = r.insertion;
@@ -27,6 +29,7 @@ fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<C
             csv.push_str(&csv_row(r, nominal.as_ref()));
             csv.push('\n');
             records.push(r.clone());
+            Ok(())
         },
     )
     .unwrap();

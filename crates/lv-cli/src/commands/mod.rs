@@ -2,9 +2,11 @@
 
 pub mod atmosphere;
 pub mod check;
+pub mod mc;
 pub mod params;
 pub mod run;
 pub mod site;
+pub mod study;
 pub mod sweep;
 
 use lv_core::mission::{MissionDocument, DEFAULT_MISSION_NAME};

@@ -1,13 +1,11 @@
 //! `lvs sweep`: one-at-a-time sensitivity study.
 
-use crate::output::write_atomically;
+use super::study::StudyFlags;
 use crate::BadInput;
-use anyhow::Result;
-use lv_core::dynamics::Dof;
+use anyhow::{Context, Result};
 use lv_core::params::{NamedParam, Parameter};
 use lv_sens::cases::{linspace, oat_cases};
-use lv_sens::record::{csv_row, deltas, CaseRecord, InsertionRecord, SWEEP_COLUMNS};
-use lv_sens::{run_cases, ExecutorOptions};
+use lv_sens::record::{csv_row, SWEEP_COLUMNS};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -20,18 +18,11 @@ pub struct SweepArgs<'a> {
     pub to: Option<f64>,
     pub steps: Option<usize>,
     pub values: Option<&'a str>,
-    pub dof: u8,
-    pub threads: usize,
-    pub out: &'a Path,
+    pub study: &'a StudyFlags,
 }
 
 pub fn run(a: SweepArgs) -> Result<()> {
-    let dof = match a.dof {
-        3 => Dof::Three,
-        6 => Dof::Six,
-        other => return Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
-    };
-    let doc = super::load_document(a.mission)?;
+    let (doc, options) = a.study.prepare(a.mission)?;
     let mission = doc.build()?;
     let range_of = |p: NamedParam| mission.sensitivity.iter().find(|r| r.param == p).copied();
     let mut sweeps: Vec<(Parameter, Vec<f64>)> = Vec::new();
@@ -90,54 +81,98 @@ pub fn run(a: SweepArgs) -> Result<()> {
         sweeps.push((p, deltas));
     }
     let cases = oat_cases(&sweeps);
-    std::fs::create_dir_all(a.out)
-        .map_err(|e| BadInput(format!("--out {}: {e}", a.out.display())))?;
-    let options = ExecutorOptions {
-        dof,
-        threads: a.threads,
-    };
-    let mut records: Vec<CaseRecord> = Vec::new();
-    let mut nominal: Option<InsertionRecord> = None;
-    let mut executor_result = Ok(());
-    write_atomically(&a.out.join("sweep.csv"), |w| {
-        writeln!(w, "{SWEEP_COLUMNS}")?;
-        let mut io_result = Ok(());
-        executor_result = run_cases(&doc, &cases, options, |r| {
-            if r.index == 0 {
-                nominal = r.insertion;
-            }
-            if io_result.is_ok() {
-                io_result = writeln!(w, "{}", csv_row(r, nominal.as_ref())).and_then(|_| w.flush());
-            }
-            // Keep the small per-case summary only (no trajectories).
-            records.push(CaseRecord {
-                reason: String::new(),
-                ..r.clone()
-            });
-        });
-        io_result
-    })?;
-    executor_result?;
-    print_summary(&mut io::stdout().lock(), &records, nominal.as_ref(), a.out)?;
+    let study = a.study.study(
+        &doc,
+        options,
+        "sweep.csv",
+        SWEEP_COLUMNS.to_string(),
+        format!("sweep {cases:?}"),
+    );
+    let outcome = study.execute(&cases, csv_row)?;
+    let rows = read_sweep_csv(&outcome.path)?;
+    let mut out = io::stdout().lock();
+    if a.study.resume {
+        writeln!(
+            out,
+            "resumed: {} cases already in the file, {} run now",
+            outcome.resumed_cases, outcome.run_cases
+        )?;
+    }
+    print_summary(&mut out, &rows, &outcome.path)?;
     Ok(())
 }
 
-fn print_summary(
-    out: &mut dyn Write,
-    records: &[CaseRecord],
-    nominal: Option<&InsertionRecord>,
-    dir: &Path,
-) -> io::Result<()> {
-    let Some(n) = nominal else {
+/// The columns of a `sweep.csv` row the summary needs.
+struct SweepRow {
+    param: String,
+    delta: f64,
+    alt_m: Option<f64>,
+    d_alt_m: Option<f64>,
+    d_alt_pct: Option<f64>,
+    within_limits: bool,
+    v_inertial_mps: Option<f64>,
+    inclination_deg: Option<f64>,
+}
+
+/// Reads the finished file back: the summary is the file's, whether or not it was resumed.
+fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>> {
+    let mut reader =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let headers = reader.headers()?.clone();
+    let column = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{}: no column {name}", path.display()))
+    };
+    let [param, delta, alt, d_alt, d_pct, within, v, incl] = [
+        "param",
+        "delta",
+        "alt_m",
+        "d_alt_m",
+        "d_alt_pct",
+        "within_limits",
+        "v_inertial_mps",
+        "inclination_deg",
+    ]
+    .map(column);
+    let (param, delta, alt, d_alt, d_pct, within, v, incl) =
+        (param?, delta?, alt?, d_alt?, d_pct?, within?, v?, incl?);
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let r = record.with_context(|| format!("reading {}", path.display()))?;
+        let number = |i: usize| r.get(i).and_then(|s| s.parse::<f64>().ok());
+        rows.push(SweepRow {
+            param: r.get(param).unwrap_or_default().to_string(),
+            delta: number(delta).unwrap_or(f64::NAN),
+            alt_m: number(alt),
+            d_alt_m: number(d_alt),
+            d_alt_pct: number(d_pct),
+            within_limits: r.get(within) == Some("true"),
+            v_inertial_mps: number(v),
+            inclination_deg: number(incl),
+        });
+    }
+    Ok(rows)
+}
+
+fn print_summary(out: &mut dyn Write, rows: &[SweepRow], path: &Path) -> io::Result<()> {
+    let Some((n_alt, n_v, n_i)) = rows.first().and_then(|n| {
+        n.alt_m
+            .zip(n.v_inertial_mps)
+            .zip(n.inclination_deg)
+            .map(|((a, v), i)| (a, v, i))
+    }) else {
         writeln!(out, "the nominal case did not reach insertion: no deltas")?;
+        writeln!(out, "\nwrote {}", path.display())?;
         return Ok(());
     };
     writeln!(
         out,
         "nominal insertion: {:.3} km, {:.2} m/s, i {:.3} deg",
-        n.alt_m / 1e3,
-        n.v_inertial_mps,
-        n.inclination_deg
+        n_alt / 1e3,
+        n_v,
+        n_i
     )?;
     writeln!(
         out,
@@ -145,23 +180,23 @@ fn print_summary(
         "parameter", "cases", "max |dalt| km", "max |dalt| %", "failed"
     )?;
     let mut names: Vec<&str> = Vec::new();
-    for r in records.iter().skip(1) {
+    for r in rows.iter().skip(1) {
         if !names.contains(&r.param.as_str()) {
             names.push(&r.param);
         }
     }
     for name in names {
-        let rows: Vec<&CaseRecord> = records.iter().filter(|r| r.param == name).collect();
+        let group: Vec<&SweepRow> = rows.iter().skip(1).filter(|r| r.param == name).collect();
         let mut max_km: f64 = 0.0;
         let mut max_pct: f64 = 0.0;
         let mut failed = 0;
         let mut within: Vec<(f64, bool)> = Vec::new();
-        for r in &rows {
-            match deltas(r, n) {
-                Some((d_alt, d_pct, _, _, ok)) => {
+        for r in &group {
+            match r.d_alt_m.zip(r.d_alt_pct) {
+                Some((d_alt, d_pct)) => {
                     max_km = max_km.max(d_alt.abs() / 1e3);
                     max_pct = max_pct.max(d_pct.abs());
-                    within.push((r.delta, ok));
+                    within.push((r.delta, r.within_limits));
                 }
                 None => {
                     failed += 1;
@@ -189,14 +224,14 @@ fn print_summary(
             out,
             "{:<36} {:>7} {:>14.2} {:>12.2} {:>9}  {}",
             name,
-            rows.len(),
+            group.len(),
             max_km,
             max_pct,
             failed,
             range
         )?;
     }
-    writeln!(out, "\nwrote {}", dir.join("sweep.csv").display())?;
+    writeln!(out, "\nwrote {}", path.display())?;
     Ok(())
 }
 

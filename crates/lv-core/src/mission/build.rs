@@ -5,7 +5,7 @@ use super::MissionDocument;
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::error::{MissionError, ModelError};
 use crate::frames::{wgs84, EarthRotation, Epoch, Geodetic, Vector3};
-use crate::params::{KeyPath, NamedParam};
+use crate::params::{Dispersion, Distribution, KeyPath, NamedParam, Parameter};
 use crate::vehicle::tables::{parse_mass_table_csv, parse_thrust_shape_csv};
 use crate::vehicle::{
     ControlLimits, Fairing, MassProperties, PropellantGrain, Propulsion, SolidMotor, Stage,
@@ -168,6 +168,8 @@ pub struct Mission {
     pub variable_mass_terms: bool,
     /// Default sweep range of every named parameter (the file's, else the paper's Table 4).
     pub sensitivity: Vec<SweepRange>,
+    /// Monte Carlo dispersions from `[dispersions]`, in the file's (alphabetical) order.
+    pub dispersions: Vec<Dispersion>,
     /// Values marked as estimates in `[estimates]`: key path and reasoning.
     pub estimates: Vec<(String, String)>,
 }
@@ -251,6 +253,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         )?,
     };
     let sensitivity = build_sensitivity(&ck, &c.sensitivity)?;
+    let dispersions = build_dispersions(&ck, &c.dispersions, doc)?;
     let estimates = build_estimates(&ck, &c.estimates, doc)?;
     Ok(Mission {
         name: c.name.clone(),
@@ -266,6 +269,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         autopilot,
         variable_mass_terms: c.dynamics.variable_mass_terms,
         sensitivity,
+        dispersions,
         estimates,
     })
 }
@@ -745,6 +749,94 @@ fn build_sensitivity(ck: &Checker, s: &SensitivityConfig) -> Result<Vec<SweepRan
             })
         })
         .collect()
+}
+
+/// `[dispersions]`: each key a named parameter or a key path to a numeric value of the
+/// document, each distribution finite with σ > 0 and min < max.
+fn build_dispersions(
+    ck: &Checker,
+    dispersions: &std::collections::BTreeMap<String, DispersionConfig>,
+    doc: &MissionDocument,
+) -> Result<Vec<Dispersion>, MissionError> {
+    let mut out = Vec::new();
+    for (name, d) in dispersions {
+        let key = if name.contains(['.', '[']) {
+            format!("dispersions.{name:?}")
+        } else {
+            format!("dispersions.{name}")
+        };
+        let param = Parameter::parse(name).map_err(|e| ck.err(&key, e.to_string()))?;
+        param
+            .nominal(&doc.value)
+            .map_err(|e| ck.err(&key, e.to_string()))?;
+        let finite = |field: &str, v: f64| {
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(ck.err(
+                    &format!("{key}.{field}"),
+                    format!("must be finite, got {v}"),
+                ))
+            }
+        };
+        let sigma_ok = |v: f64| {
+            ck.positive(&format!("{key}.sigma"), v)?;
+            finite("sigma", v)
+        };
+        let bounds = |min: f64, max: f64| -> Result<(), MissionError> {
+            finite("min", min)?;
+            finite("max", max)?;
+            if min < max {
+                Ok(())
+            } else {
+                Err(ck.err(
+                    &key,
+                    format!("needs min < max, got min = {min}, max = {max}"),
+                ))
+            }
+        };
+        let distribution = match *d {
+            DispersionConfig::Normal { mean, sigma } => Distribution::Normal {
+                mean: finite("mean", mean)?,
+                sigma: sigma_ok(sigma)?,
+            },
+            DispersionConfig::Uniform { min, max } => {
+                bounds(min, max)?;
+                Distribution::Uniform { min, max }
+            }
+            DispersionConfig::TruncatedNormal {
+                mean,
+                sigma,
+                min,
+                max,
+            } => {
+                let mean = finite("mean", mean)?;
+                let sigma = sigma_ok(sigma)?;
+                bounds(min, max)?;
+                if !(min <= mean && mean <= max && max - min >= sigma) {
+                    return Err(ck.err(
+                        &key,
+                        format!(
+                            "a truncated normal needs min <= mean <= max and max - min >= sigma \
+                             (so that draws are accepted often), got mean = {mean}, sigma = \
+                             {sigma}, min = {min}, max = {max}"
+                        ),
+                    ));
+                }
+                Distribution::TruncatedNormal {
+                    mean,
+                    sigma,
+                    min,
+                    max,
+                }
+            }
+        };
+        out.push(Dispersion {
+            param,
+            distribution,
+        });
+    }
+    Ok(out)
 }
 
 /// `[estimates]`: key path → reasoning, for values that come from no source. Each key path

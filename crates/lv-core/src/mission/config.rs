@@ -38,6 +38,9 @@ pub struct MissionConfig {
     /// Default sensitivity ranges.
     #[serde(default)]
     pub sensitivity: SensitivityConfig,
+    /// `[dispersions]`: parameter name or key path → its Monte Carlo distribution.
+    #[serde(default)]
+    pub dispersions: BTreeMap<String, DispersionConfig>,
     /// `[estimates]`: key path → reasoning, for every value that no source gives.
     #[serde(default)]
     pub estimates: BTreeMap<String, String>,
@@ -542,4 +545,39 @@ pub struct RangeConfig {
 
 fn default_steps() -> usize {
     21
+}
+
+/// One entry of `[dispersions]`: the distribution of a parameter's change from nominal, in
+/// the parameter's unit (per cent for the Isp parameters, s for times, kg for GLOW, the
+/// field's own unit for a key path).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(tag = "distribution", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DispersionConfig {
+    /// Normal with mean `mean` (0 when omitted) and standard deviation `sigma`.
+    Normal {
+        /// Mean change.
+        #[serde(default)]
+        mean: f64,
+        /// Standard deviation.
+        sigma: f64,
+    },
+    /// Uniform on `[min, max]`.
+    Uniform {
+        /// Smallest change.
+        min: f64,
+        /// Largest change.
+        max: f64,
+    },
+    /// Normal with `mean` and `sigma`, redrawn until it falls in `[min, max]`.
+    TruncatedNormal {
+        /// Mean change (before truncation).
+        #[serde(default)]
+        mean: f64,
+        /// Standard deviation (before truncation).
+        sigma: f64,
+        /// Smallest change.
+        min: f64,
+        /// Largest change.
+        max: f64,
+    },
 }

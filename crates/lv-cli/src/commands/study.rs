@@ -1,0 +1,305 @@
+//! Running a study (sweep or Monte Carlo) into one CSV file: rows streamed and flushed as
+//! cases finish, into `NAME.partial` until the last case, then renamed to `NAME`; `--resume`
+//! continues from the partial file; a progress bar on a terminal; optional trajectories.
+//!
+//! A hidden stamp `.NAME.study` beside the output holds a fingerprint of the study (lvs
+//! version, mission document, cases, model), so that `--resume` never appends the rows of
+//! one study to the file of another.
+
+use crate::output::{trajectory_line, write_atomically, TRAJECTORY_COLUMNS};
+use crate::BadInput;
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use lv_core::dynamics::Dof;
+use lv_core::mission::MissionDocument;
+use lv_sens::monte_carlo::fnv1a64;
+use lv_sens::record::{CaseRecord, InsertionRecord};
+use lv_sens::{run_case, run_cases, Case, CaseSource, ExecutorOptions, FlightHook, Hooks};
+use std::fs::OpenOptions;
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+/// The flags `lvs sweep` and `lvs mc` share.
+#[derive(clap::Args, Debug, Clone)]
+pub struct StudyFlags {
+    /// Degrees of freedom: 6 or 3.
+    #[arg(long, default_value_t = 6)]
+    pub dof: u8,
+    /// Worker threads (default: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Output folder.
+    #[arg(long, default_value = "lvs-output")]
+    pub out: PathBuf,
+    /// NAME=VALUE applied to the nominal before the study (as in `lvs run --set`).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Continue an interrupted study from its partial output file, skipping the cases
+    /// already there; the finished file is the same bytes as an uninterrupted run.
+    #[arg(long)]
+    pub resume: bool,
+    /// Write each case's trajectory as DIR/case_NNNNNN.csv (none are kept otherwise).
+    #[arg(long, value_name = "DIR")]
+    pub keep_trajectories: Option<PathBuf>,
+}
+
+impl StudyFlags {
+    /// The nominal document with `--set` applied, and the executor options.
+    pub fn prepare(&self, mission: Option<&Path>) -> Result<(MissionDocument, ExecutorOptions)> {
+        let dof = match self.dof {
+            3 => Dof::Three,
+            6 => Dof::Six,
+            other => return Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
+        };
+        let mut doc = super::load_document(mission)?;
+        super::run::apply_sets(&mut doc, &self.set)?;
+        Ok((
+            doc,
+            ExecutorOptions {
+                dof,
+                threads: self.threads,
+            },
+        ))
+    }
+
+    /// The study writing `file_name` with these flags.
+    pub fn study<'a>(
+        &'a self,
+        doc: &'a MissionDocument,
+        options: ExecutorOptions,
+        file_name: &'a str,
+        header: String,
+        description: String,
+    ) -> Study<'a> {
+        Study {
+            doc,
+            out_dir: &self.out,
+            file_name,
+            header,
+            description,
+            resume: self.resume,
+            options,
+            keep_trajectories: self.keep_trajectories.as_deref(),
+        }
+    }
+}
+
+/// One study's output settings.
+pub struct Study<'a> {
+    /// The nominal mission document.
+    pub doc: &'a MissionDocument,
+    /// Output folder.
+    pub out_dir: &'a Path,
+    /// File name in it (`sweep.csv`, `mc.csv`).
+    pub file_name: &'a str,
+    /// CSV header line.
+    pub header: String,
+    /// What identifies the study beyond the mission document (cases, model, seed).
+    pub description: String,
+    /// Continue from `NAME.partial`.
+    pub resume: bool,
+    /// Executor settings.
+    pub options: ExecutorOptions,
+    /// Folder for one trajectory CSV per case.
+    pub keep_trajectories: Option<&'a Path>,
+}
+
+/// What a study produced.
+pub struct StudyOutcome {
+    /// The complete CSV file.
+    pub path: PathBuf,
+    /// Cases found already done by `--resume`.
+    pub resumed_cases: usize,
+    /// Cases run now.
+    pub run_cases: usize,
+}
+
+impl Study<'_> {
+    /// Runs every case not yet in the output and completes the file.
+    pub fn execute<S: CaseSource>(
+        &self,
+        source: &S,
+        row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> String,
+    ) -> Result<StudyOutcome> {
+        std::fs::create_dir_all(self.out_dir)
+            .map_err(|e| BadInput(format!("--out {}: {e}", self.out_dir.display())))?;
+        if let Some(dir) = self.keep_trajectories {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| BadInput(format!("--keep-trajectories {}: {e}", dir.display())))?;
+        }
+        let path = self.out_dir.join(self.file_name);
+        let partial = self.out_dir.join(format!("{}.partial", self.file_name));
+        let stamp_path = self.out_dir.join(format!(".{}.study", self.file_name));
+        let stamp = self.stamp();
+        let done = if self.resume {
+            self.resumable_rows(&path, &partial, &stamp_path, &stamp)?
+        } else {
+            None
+        };
+        let total = source.len();
+        let done = match done {
+            // The study is already complete.
+            Some(n) if n == total && !partial.exists() => {
+                return Ok(StudyOutcome {
+                    path,
+                    resumed_cases: n,
+                    run_cases: 0,
+                })
+            }
+            Some(n) => n,
+            None => {
+                write_atomically(&stamp_path, |w| writeln!(w, "{stamp}"))?;
+                std::fs::write(&partial, format!("{}\n", self.header))
+                    .with_context(|| format!("writing {}", partial.display()))?;
+                0
+            }
+        };
+        let mut file = io::BufWriter::new(
+            OpenOptions::new()
+                .append(true)
+                .open(&partial)
+                .with_context(|| format!("opening {}", partial.display()))?,
+        );
+        // The deltas need the nominal's insertion even when its row was written before.
+        let mut nominal = if done > 0 {
+            run_case(self.doc, &source.case(0), self.options.dof).insertion
+        } else {
+            None
+        };
+        let progress = progress_bar(total as u64, done as u64);
+        let tick = || progress.inc(1);
+        let write_trajectory = |case: &Case, flight: &lv_core::flight::Flight| -> io::Result<()> {
+            let dir = self.keep_trajectories.expect("hook set only with a folder");
+            write_atomically(&dir.join(format!("case_{:06}.csv", case.index)), |w| {
+                writeln!(w, "{}", TRAJECTORY_COLUMNS.join(","))?;
+                for r in &flight.rows {
+                    writeln!(w, "{}", trajectory_line(r))?;
+                }
+                Ok(())
+            })
+            .map_err(|e| io::Error::other(format!("{e:#}")))
+        };
+        let hooks = Hooks {
+            on_flight: self
+                .keep_trajectories
+                .map(|_| &write_trajectory as &FlightHook),
+            on_case_done: Some(&tick),
+        };
+        run_cases(self.doc, source, done, self.options, hooks, |r| {
+            if r.index == 0 {
+                nominal = r.insertion;
+            }
+            writeln!(file, "{}", row(r, nominal.as_ref()))?;
+            file.flush()
+        })
+        .with_context(|| format!("writing {}", partial.display()))?;
+        progress.finish_and_clear();
+        let file = file.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        std::fs::rename(&partial, &path)
+            .with_context(|| format!("renaming {} to {}", partial.display(), path.display()))?;
+        Ok(StudyOutcome {
+            path,
+            resumed_cases: done,
+            run_cases: total - done,
+        })
+    }
+
+    /// The study's fingerprint line.
+    fn stamp(&self) -> String {
+        let text = format!(
+            "lvs {}\n{}\n{}\n{:?}\n{}",
+            env!("CARGO_PKG_VERSION"),
+            self.header,
+            self.description,
+            self.options.dof,
+            self.doc.value
+        );
+        format!("study {:016x}", fnv1a64(text.as_bytes()))
+    }
+
+    /// With `--resume`: the number of complete rows to keep (the partial file truncated to
+    /// them), or `None` to start afresh when there is nothing to resume.
+    fn resumable_rows(
+        &self,
+        path: &Path,
+        partial: &Path,
+        stamp_path: &Path,
+        stamp: &str,
+    ) -> Result<Option<usize>> {
+        let has_output = partial.exists() || path.exists();
+        if !has_output {
+            return Ok(None);
+        }
+        let recorded = std::fs::read_to_string(stamp_path).unwrap_or_default();
+        if recorded.trim() != stamp {
+            return Err(BadInput(format!(
+                "--resume: {} was written by a different study (mission, parameters, samples, \
+                 seed or --dof differ, or no {} stamp): run without --resume to start again",
+                if partial.exists() { partial } else { path }.display(),
+                stamp_path.display()
+            ))
+            .into());
+        }
+        if !partial.exists() {
+            // Complete: count its rows.
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            return Ok(Some(text.lines().count().saturating_sub(1)));
+        }
+        let bytes =
+            std::fs::read(partial).with_context(|| format!("reading {}", partial.display()))?;
+        let text = String::from_utf8_lossy(&bytes);
+        // Keep the header and the complete rows numbered 0, 1, 2, … in order; drop a row cut
+        // short by the interruption and anything after it.
+        let mut keep = 0_usize;
+        let mut rows = 0_usize;
+        for (n, line) in text.split_inclusive('\n').enumerate() {
+            if !line.ends_with('\n') {
+                break;
+            }
+            let body = line.trim_end_matches('\n');
+            let ok = if n == 0 {
+                body == self.header
+            } else {
+                body.split(',').next() == Some(rows.to_string().as_str())
+            };
+            if !ok {
+                if n == 0 {
+                    return Err(BadInput(format!(
+                        "--resume: {} does not start with the expected header",
+                        partial.display()
+                    ))
+                    .into());
+                }
+                break;
+            }
+            if n > 0 {
+                rows += 1;
+            }
+            keep += line.len();
+        }
+        let file = OpenOptions::new()
+            .write(true)
+            .open(partial)
+            .with_context(|| format!("opening {}", partial.display()))?;
+        file.set_len(keep as u64)?;
+        Ok(Some(rows))
+    }
+}
+
+/// A bar on stderr when it is a terminal; hidden otherwise (pipes, CI logs, tests).
+fn progress_bar(total: u64, done: u64) -> ProgressBar {
+    if !io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total).with_position(done);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} cases  {per_sec:.1}  elapsed {elapsed}  left {eta}",
+        )
+        .expect("a valid template"),
+    );
+    bar.reset_eta();
+    bar
+}
