@@ -1,6 +1,6 @@
 //! The equations of motion against conservation laws and closed-form results.
 
-use lv_core::dynamics::{Dof, PhaseContext, RigidBodyState, StateVector};
+use lv_core::dynamics::{clock_ignition_s, Dof, PhaseContext, RigidBodyState, StateVector};
 use lv_core::frames::{dcm_from_quat, geodetic_to_ecef, Geodetic, Matrix3, Quaternion, Vector3};
 use lv_core::guidance::{Guidance, GuidanceMode};
 use lv_core::integrate::rk4_step;
@@ -24,7 +24,17 @@ fn context<'a>(
     active: Option<usize>,
     mode: &'a GuidanceMode,
 ) -> PhaseContext<'a> {
-    PhaseContext::new(m, g, mode, dof, bottom, active, bottom == 0, false)
+    PhaseContext::new(
+        m,
+        g,
+        mode,
+        dof,
+        bottom,
+        active,
+        bottom == 0,
+        false,
+        clock_ignition_s(m),
+    )
 }
 
 fn propagate(ctx: &PhaseContext, x0: StateVector, t_end: f64, h: f64) -> StateVector {

@@ -203,7 +203,34 @@ fn run_set_changes_the_mission_and_rejects_nonsense() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for bad in ["nope=1", "glow", "glow=abc", "flight.pitchover.end_s=1"] {
+    // A text field: the stage-4 ignition rule.
+    let out = common::lvs_in(
+        &dir,
+        &[
+            "run",
+            "--dof",
+            "3",
+            "--out",
+            "apogee",
+            "--set",
+            "flight.ignition[2].trigger=apogee",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("stage 4: apogee -109.497 s"), "{stdout}");
+    for bad in [
+        "nope=1",
+        "glow",
+        "glow=abc",
+        "flight.pitchover.end_s=1",
+        "flight.ignition[2].trigger=sometime",
+        "flight.ignition[2].time_s=soon",
+    ] {
         let out = common::lvs_in(&dir, &["run", "--dof", "3", "--out", "p", "--set", bad]);
         assert_eq!(
             out.status.code(),

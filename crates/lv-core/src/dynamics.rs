@@ -109,6 +109,9 @@ pub struct PhaseContext<'a> {
     /// Mass properties of everything attached except the active stage (see
     /// [`PhaseContext::new`]).
     pub fixed_mass: MassProperties,
+    /// Ignition time of each stage, s (infinite while an event-triggered one has not
+    /// fired).
+    pub ignition_s: [f64; MAX_STAGES],
 }
 
 impl<'a> PhaseContext<'a> {
@@ -124,6 +127,7 @@ impl<'a> PhaseContext<'a> {
         active_stage: Option<usize>,
         fairing_on: bool,
         on_pad: bool,
+        ignition_s: [f64; MAX_STAGES],
     ) -> Self {
         let v = &mission.vehicle;
         let mut parts = vec![v.payload];
@@ -135,7 +139,7 @@ impl<'a> PhaseContext<'a> {
         for (i, s) in v.stages.iter().enumerate().skip(bottom_stage) {
             if Some(i) != active_stage {
                 // Not burning in this phase: full if above the active stage.
-                let remaining = propellant_remaining(mission, 0.0)[i];
+                let remaining = propellant_remaining(mission, &ignition_s, 0.0)[i];
                 parts.push(s.mass_properties(remaining));
             }
         }
@@ -150,6 +154,7 @@ impl<'a> PhaseContext<'a> {
             fairing_on,
             on_pad,
             fixed_mass: MassProperties::combine(&parts),
+            ignition_s,
         }
     }
 }
@@ -185,11 +190,26 @@ pub struct Diagnostics {
     pub thrust_minus_weight_n: f64,
 }
 
-/// Propellant remaining in each stage at `t_s`, kg.
-pub fn propellant_remaining(mission: &Mission, t_s: f64) -> [f64; MAX_STAGES] {
+/// The ignition times known before flight: each clock ignition's time, s, and infinity for
+/// the event-triggered ones (and the unused entries).
+pub fn clock_ignition_s(mission: &Mission) -> [f64; MAX_STAGES] {
+    let mut out = [f64::INFINITY; MAX_STAGES];
+    for (o, t) in out.iter_mut().zip(mission.flight.clock_ignition_s()) {
+        *o = t.unwrap_or(f64::INFINITY);
+    }
+    out
+}
+
+/// Propellant remaining in each stage at `t_s`, kg, with stage i ignited at
+/// `ignition_s[i]` s (infinite: not yet).
+pub fn propellant_remaining(
+    mission: &Mission,
+    ignition_s: &[f64; MAX_STAGES],
+    t_s: f64,
+) -> [f64; MAX_STAGES] {
     let mut out = [0.0; MAX_STAGES];
     for (i, s) in mission.vehicle.stages.iter().enumerate() {
-        let since = t_s - mission.flight.ignition_s[i];
+        let since = t_s - ignition_s[i];
         out[i] =
             s.propulsion.propellant_mass_kg() - s.propulsion.propellant_burned_kg(since.max(0.0));
     }
@@ -205,7 +225,7 @@ fn stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
     match ctx.active_stage {
         Some(k) => {
             let stage = &ctx.mission.vehicle.stages[k];
-            let since = t_s - ctx.mission.flight.ignition_s[k];
+            let since = t_s - ctx.ignition_s[k];
             let remaining = stage.propulsion.propellant_mass_kg()
                 - stage.propulsion.propellant_burned_kg(since.max(0.0));
             match ctx.dof {
@@ -259,7 +279,7 @@ pub fn derivative(
     let (thrust_n, x_nozzle_m, limits) = match ctx.active_stage {
         Some(k) => {
             let stage = &m.vehicle.stages[k];
-            let since = t_s - m.flight.ignition_s[k];
+            let since = t_s - ctx.ignition_s[k];
             let thrust = if ctx.active_burning {
                 stage.propulsion.thrust_n(since, air.pressure_pa)
             } else {
@@ -365,7 +385,7 @@ pub fn derivative(
             // cg and r_e the exit radius; and −(dJ/dt) ω with dJ/dt by central difference.
             if let Some(k) = ctx.active_stage {
                 let stage = &m.vehicle.stages[k];
-                let since = t_s - m.flight.ignition_s[k];
+                let since = t_s - ctx.ignition_s[k];
                 let mdot = stage.propulsion.mass_flow_kg_s(since);
                 let crate::vehicle::Propulsion::Solid(motor) = &stage.propulsion;
                 let exit_r2 = motor.nozzle_exit_area_m2 / std::f64::consts::PI;

@@ -15,6 +15,7 @@ use crate::frames::{
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::{dopri5_step_from, rk4_step_from};
 use crate::mission::config::IntegratorMethod;
+use crate::mission::IgnitionRule;
 use crate::mission::Mission;
 use crate::orbit::OrbitalElements;
 use crate::vehicle::G0_M_S2;
@@ -145,6 +146,8 @@ enum Condition {
     FairingQbar(f64),
     Apogee,
     Impact,
+    /// Ignition of stage k at an offset (s) from the predicted apogee.
+    ApogeeIgnition(usize, f64),
 }
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
@@ -187,6 +190,8 @@ struct Simulation<'m> {
     fixed_mass: crate::vehicle::MassProperties,
     /// The active stage has not burnt out yet.
     active_burning: bool,
+    /// Ignition time of each stage, s (infinite until an event-triggered one fires).
+    ignition_s: [f64; crate::dynamics::MAX_STAGES],
 }
 
 /// Longest step the adaptive method may take, s.
@@ -213,16 +218,20 @@ impl<'m> Simulation<'m> {
         let f = &mission.flight;
         // Equal times are handled in this order (the sort below is stable): staging, then
         // the fairing, then guidance changes.
-        let mut schedule = Vec::new();
-        let n = mission.vehicle.stages.len();
-        for k in 0..n {
-            if k > 0 {
-                schedule.push((f.ignition_s[k], Scheduled::Ignition(k)));
-            }
-            let burnout =
-                f.ignition_s[k] + mission.vehicle.stages[k].propulsion.nominal_burn_time_s();
-            if k + 1 == n || burnout <= f.ignition_s[k + 1] {
-                schedule.push((burnout, Scheduled::Burnout(k)));
+        // Burnouts are scheduled at ignition, stage 1's here.
+        let mut schedule = vec![(
+            mission.vehicle.stages[0].propulsion.nominal_burn_time_s(),
+            Scheduled::Burnout(0),
+        )];
+        let ignition_s = crate::dynamics::clock_ignition_s(mission);
+        for (k, t) in ignition_s
+            .iter()
+            .enumerate()
+            .take(mission.vehicle.stages.len())
+            .skip(1)
+        {
+            if t.is_finite() {
+                schedule.push((*t, Scheduled::Ignition(k)));
             }
         }
         if let Some(t) = f.fairing_jettison.and_then(|j| j.time_s) {
@@ -260,6 +269,7 @@ impl<'m> Simulation<'m> {
             adaptive_h: mission.integrator.step_s,
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
+            ignition_s,
         };
         sim.refresh_fixed_mass();
         sim
@@ -277,6 +287,7 @@ impl<'m> Simulation<'m> {
             fairing_on: self.fairing_on,
             on_pad: self.on_pad,
             fixed_mass: self.fixed_mass,
+            ignition_s: self.ignition_s,
         }
     }
 
@@ -291,15 +302,24 @@ impl<'m> Simulation<'m> {
             self.active,
             self.fairing_on,
             self.on_pad,
+            self.ignition_s,
         )
         .fixed_mass;
     }
 
     /// The condition events watched in the current configuration.
-    fn conditions(&self) -> [Option<Condition>; 4] {
+    fn conditions(&self) -> [Option<Condition>; 5] {
         if self.on_pad {
-            return [Some(Condition::Liftoff), None, None, None];
+            return [Some(Condition::Liftoff), None, None, None, None];
         }
+        // The next stage up, when it ignites at an offset from apogee.
+        let next = self.bottom + 1;
+        let apogee_ignition = match self.mission.flight.ignition.get(next) {
+            Some(IgnitionRule::Apogee { offset_s }) if !self.ignition_s[next].is_finite() => {
+                Some(Condition::ApogeeIgnition(next, *offset_s))
+            }
+            _ => None,
+        };
         let jettison = self
             .mission
             .flight
@@ -315,7 +335,26 @@ impl<'m> Simulation<'m> {
                 .map(Condition::FairingQbar),
             Some(Condition::Apogee),
             Some(Condition::Impact),
+            apogee_ignition,
         ]
+    }
+
+    /// Gravitational parameter of the two-body orbit used for orbital quantities, m³/s².
+    fn mu_m3_s2(&self) -> f64 {
+        match self.mission.gravity {
+            crate::environment::GravityModel::PointMass { mu_m3_s2 }
+            | crate::environment::GravityModel::J2 { mu_m3_s2, .. } => mu_m3_s2,
+            crate::environment::GravityModel::None => crate::frames::wgs84::GM_M3_S2,
+        }
+    }
+
+    /// Time since the osculating apogee and the period, s (see
+    /// [`crate::orbit::time_since_apoapsis_s`]).
+    fn apogee_timing(&self, x: &StateVector) -> Option<(f64, f64)> {
+        let r = Vector3::new(x[0], x[1], x[2]);
+        let v_inertial =
+            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        crate::orbit::time_since_apoapsis_s(&r, &v_inertial, self.mu_m3_s2())
     }
 
     /// The condition's function: an event when it goes from negative to ≥ 0.
@@ -327,6 +366,24 @@ impl<'m> Simulation<'m> {
             // Radial velocity (Earth-relative and inertial are the same: ω × r ⊥ r).
             Condition::Apogee => -(x[0] * x[3] + x[1] * x[4] + x[2] * x[5]),
             Condition::Impact => -d.geodetic.alt_m,
+            // Unbound or circular: no apogee to wait for.
+            Condition::ApogeeIgnition(_, offset_s) => self
+                .apogee_timing(x)
+                .map_or(-1.0, |(since, _)| since - offset_s),
+        }
+    }
+
+    /// Whether a sign change of the condition's function is a real crossing: the time since
+    /// apogee also jumps (by one period) at perigee, which is no ignition.
+    fn crosses(&self, c: Condition, g0: f64, g1: f64, x1: &StateVector) -> bool {
+        if !(g0 < 0.0 && g1 >= 0.0) {
+            return false;
+        }
+        match c {
+            Condition::ApogeeIgnition(..) => self
+                .apogee_timing(x1)
+                .is_some_and(|(_, period)| g1 - g0 < 0.25 * period),
+            _ => true,
         }
     }
 
@@ -395,7 +452,7 @@ impl<'m> Simulation<'m> {
             for c in self.conditions().into_iter().flatten() {
                 let g0 = self.condition_value(c, &self.x, &d);
                 let g1 = self.condition_value(c, &x1, &end.1);
-                if g0 < 0.0 && g1 >= 0.0 {
+                if self.crosses(c, g0, g1, &x1) {
                     let (mut lo, mut hi) = (0.0, h);
                     let mut x_hi = x1;
                     for _ in 0..60 {
@@ -499,7 +556,38 @@ impl<'m> Simulation<'m> {
                 self.status = Some(FlightStatus::Impact);
                 Ok(())
             }
+            Condition::ApogeeIgnition(k, _) => self.ignite(k),
         }
+    }
+
+    /// Ignites stage k now: the stage below separates (with what propellant it has left),
+    /// pending burnouts of the stages below are dropped, and k's burnout is scheduled.
+    fn ignite(&mut self, k: usize) -> Result<(), FlightError> {
+        let below = self.bottom;
+        self.ignition_s[k] = self.t_s;
+        let unburnt =
+            crate::dynamics::propellant_remaining(self.mission, &self.ignition_s, self.t_s)[below];
+        self.bottom = k;
+        self.active = Some(k);
+        self.active_burning = true;
+        self.schedule
+            .retain(|e| !matches!(e.1, Scheduled::Burnout(j) if j < k));
+        let burnout = self.t_s
+            + self.mission.vehicle.stages[k]
+                .propulsion
+                .nominal_burn_time_s();
+        // Before anything else at the same time: staging first.
+        let at = self.schedule.partition_point(|e| e.0 < burnout);
+        self.schedule.insert(at, (burnout, Scheduled::Burnout(k)));
+        if unburnt > 1e-6 {
+            self.record_event(&format!(
+                "stage{}_separation_with_{unburnt:.1}_kg_unburnt",
+                below + 1
+            ))?;
+        } else {
+            self.record_event(&format!("stage{}_separation", below + 1))?;
+        }
+        self.record_event(&format!("stage{}_ignition", k + 1))
     }
 
     fn apply_scheduled(&mut self, s: Scheduled) -> Result<(), FlightError> {
@@ -525,22 +613,7 @@ impl<'m> Simulation<'m> {
                 self.mode = self.guidance.mode_for(&f.steering[i].law, self.t_s, &q);
                 self.record_event(&format!("steering_phase_{}", i + 1))
             }
-            Scheduled::Ignition(k) => {
-                let below = self.bottom;
-                let unburnt = crate::dynamics::propellant_remaining(self.mission, self.t_s)[below];
-                self.bottom = k;
-                self.active = Some(k);
-                self.active_burning = true;
-                if unburnt > 1e-6 {
-                    self.record_event(&format!(
-                        "stage{}_separation_with_{unburnt:.1}_kg_unburnt",
-                        below + 1
-                    ))?;
-                } else {
-                    self.record_event(&format!("stage{}_separation", below + 1))?;
-                }
-                self.record_event(&format!("stage{}_ignition", k + 1))
-            }
+            Scheduled::Ignition(k) => self.ignite(k),
             Scheduled::Burnout(k) => {
                 if self.active == Some(k) {
                     self.active_burning = false;

@@ -95,9 +95,78 @@ impl OrbitalElements {
     }
 }
 
+/// Time since the osculating apoapsis of the two-body orbit through (`r` m, `v` m/s, any
+/// inertial frame, or ECEF position with inertial velocity) and the period, both s: from
+/// Kepler's equation, M = E − e sin E, time since apoapsis = (M − π)/n wrapped to
+/// (−P/2, P/2], negative before the apoapsis. `None` for an unbound or circular orbit,
+/// which has no apoapsis. The value jumps by one period at periapsis.
+pub fn time_since_apoapsis_s(r: &Vector3, v: &Vector3, mu_m3_s2: f64) -> Option<(f64, f64)> {
+    let r_norm = r.norm();
+    let energy = 0.5 * v.norm_squared() - mu_m3_s2 / r_norm;
+    if energy >= 0.0 {
+        return None;
+    }
+    let a = -mu_m3_s2 / (2.0 * energy);
+    // e cos E and e sin E from the radius and the radial velocity.
+    let e_cos = 1.0 - r_norm / a;
+    let e_sin = r.dot(v) / (mu_m3_s2 * a).sqrt();
+    let e = e_cos.hypot(e_sin);
+    if e < 1e-9 {
+        return None;
+    }
+    let big_e = e_sin.atan2(e_cos);
+    let mean_anomaly = big_e - e_sin;
+    let n = (mu_m3_s2 / (a * a * a)).sqrt();
+    let mut since = mean_anomaly - std::f64::consts::PI;
+    if since <= -std::f64::consts::PI {
+        since += TAU;
+    }
+    Some((since / n, TAU / n))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Kepler propagation by hand: E from M by Newton, position and velocity in the
+    /// perifocal frame (Vallado, Algorithm 2 with the perifocal formulas of Sec. 2.3).
+    fn kepler_state(a: f64, e: f64, mean_anomaly: f64, mu: f64) -> (Vector3, Vector3) {
+        let mut big_e = mean_anomaly;
+        for _ in 0..50 {
+            big_e -= (big_e - e * big_e.sin() - mean_anomaly) / (1.0 - e * big_e.cos());
+        }
+        let b = a * (1.0 - e * e).sqrt();
+        let r = Vector3::new(a * (big_e.cos() - e), b * big_e.sin(), 0.0);
+        let edot = (mu / (a * a * a)).sqrt() / (1.0 - e * big_e.cos());
+        let v = Vector3::new(-a * big_e.sin() * edot, b * big_e.cos() * edot, 0.0);
+        (r, v)
+    }
+
+    #[test]
+    fn val_time_since_apoapsis_inverts_keplers_equation() {
+        let mu = wgs84::GM_M3_S2;
+        // A suborbital coast (perigee inside the Earth) and an elliptic orbit.
+        for (a, e) in [(4.2e6, 0.55), (7.0e6, 0.01), (2.0e7, 0.7)] {
+            let n = (mu / (a * a * a)).sqrt();
+            for m in [0.1, 1.0, 2.9, 3.1, 3.13, 3.2, 4.0, 6.0] {
+                let (r, v) = kepler_state(a, e, m, mu);
+                let (since, period) = time_since_apoapsis_s(&r, &v, mu).unwrap();
+                let mut expected = m - std::f64::consts::PI;
+                if expected <= -std::f64::consts::PI {
+                    expected += TAU;
+                }
+                assert!((period - TAU / n).abs() < 1e-9 * period);
+                assert!(
+                    (since - expected / n).abs() < 1e-6,
+                    "a {a} e {e} M {m}: {since} vs {}",
+                    expected / n
+                );
+            }
+        }
+        let (r, v) = kepler_state(7.0e6, 0.0, 1.0, mu);
+        assert!(time_since_apoapsis_s(&r, &v, mu).is_none());
+        assert!(time_since_apoapsis_s(&r, &(2.0 * v), mu).is_none());
+    }
 
     #[test]
     fn val_vallado_example_2_5() {

@@ -29,7 +29,8 @@ pub enum NamedParam {
     /// Pitch-over end time, s shift.
     PitchoverEnd,
     /// Stage-2 ignition time, s shift (an earlier ignition separates stage 1 with its
-    /// unburnt propellant).
+    /// unburnt propellant): of `time_s` on the clock rule, of `apogee_offset_s` on the
+    /// apogee rule.
     Stage2Ignition,
     /// Stage-3 ignition time, s shift.
     Stage3Ignition,
@@ -146,7 +147,12 @@ impl NamedParam {
                             format!("no [[flight.ignition]] with stage = {stage}"),
                         )
                     })?;
-                format!("flight.ignition[{index}].time_s")
+                // The field of the entry's rule: a clock time, or the offset from apogee.
+                let field = match entries[index].get("trigger").and_then(Value::as_str) {
+                    Some("apogee") => "apogee_offset_s",
+                    _ => "time_s",
+                };
+                format!("flight.ignition[{index}].{field}")
             }
         };
         KeyPath::parse(&text)
@@ -282,8 +288,8 @@ impl KeyPath {
         })
     }
 
-    /// Sets an existing numeric field to `value`.
-    pub fn set(&self, doc: &mut Value, value: f64) -> Result<(), ParamError> {
+    /// The existing value at this path, for changing it.
+    fn existing_mut<'a>(&self, doc: &'a mut Value) -> Result<&'a mut Value, ParamError> {
         let mut v = doc;
         for s in &self.0 {
             v = match s {
@@ -292,10 +298,26 @@ impl KeyPath {
             }
             .ok_or_else(|| ParamError::new(&self.to_string(), "no such key in the mission"))?;
         }
+        Ok(v)
+    }
+
+    /// Sets an existing numeric field to `value`.
+    pub fn set(&self, doc: &mut Value, value: f64) -> Result<(), ParamError> {
+        let v = self.existing_mut(doc)?;
         if as_f64(v).is_none() {
             return Err(ParamError::new(&self.to_string(), "not a numeric field"));
         }
         *v = Value::Float(value);
+        Ok(())
+    }
+
+    /// Sets an existing text field (a mode such as `flight.ignition[2].trigger`) to `text`.
+    pub fn set_text(&self, doc: &mut Value, text: &str) -> Result<(), ParamError> {
+        let v = self.existing_mut(doc)?;
+        if !v.is_str() {
+            return Err(ParamError::new(&self.to_string(), "not a text field"));
+        }
+        *v = Value::String(text.to_string());
         Ok(())
     }
 }

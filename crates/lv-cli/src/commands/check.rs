@@ -5,12 +5,17 @@ use lv_core::mission::Mission;
 use std::io::{self, Write};
 use std::path::Path;
 
-/// Stages that carry the fairing in the budget: those ignited before its jettison when the
-/// jettison is by time, else stages 1 and 2 (an altitude or q condition is met during the
+/// Stages that carry the fairing in the budget: those ignited on the clock before its
+/// jettison when the jettison is by time, else stages 1 and 2 (an altitude or q condition is met during the
 /// stage-2 burn on a typical ascent).
 fn fairing_stages(m: &Mission) -> usize {
     match m.flight.fairing_jettison.and_then(|j| j.time_s) {
-        Some(t) => m.flight.ignition_s.iter().filter(|&&ig| ig < t).count(),
+        Some(t) => m
+            .flight
+            .clock_ignition_s()
+            .iter()
+            .filter(|ig| ig.is_some_and(|ig| ig < t))
+            .count(),
         None => 2.min(m.vehicle.stages.len()),
     }
 }

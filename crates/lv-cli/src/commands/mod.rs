@@ -26,3 +26,21 @@ pub fn source_label(path: Option<&Path>) -> String {
     path.map(|p| p.display().to_string())
         .unwrap_or_else(|| DEFAULT_MISSION_NAME.to_string())
 }
+
+/// The ignition rules of stages 2 and up, for printing: `stage 2: clock 62 s; …`.
+pub fn ignition_rules(m: &lv_core::mission::Mission) -> String {
+    use lv_core::mission::IgnitionRule;
+    m.flight
+        .ignition
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, rule)| match *rule {
+            IgnitionRule::Clock { time_s } => format!("stage {}: clock {time_s} s", k + 1),
+            IgnitionRule::Apogee { offset_s } => {
+                format!("stage {}: apogee {offset_s:+.3} s", k + 1)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}

@@ -10,18 +10,26 @@ use std::io::{self, Write};
 use std::path::Path;
 
 /// Applies `--set NAME=VALUE` (a named parameter's change from nominal, or a key path's new
-/// value) to the document.
+/// value: a number, or text for a text field such as `flight.ignition[2].trigger=apogee`) to
+/// the document.
 pub fn apply_sets(doc: &mut lv_core::mission::MissionDocument, sets: &[String]) -> Result<()> {
     for s in sets {
         let (name, value) = s
             .split_once('=')
             .ok_or_else(|| BadInput(format!("--set {s}: expected NAME=VALUE")))?;
-        let value: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| BadInput(format!("--set {s}: {value:?} is not a number")))?;
         let param =
             Parameter::parse(name.trim()).map_err(|e| BadInput(format!("--set {s}: {e}")))?;
+        let value: f64 = match (value.trim().parse(), &param) {
+            (Ok(v), _) => v,
+            // Text for a key path: a mode such as an ignition trigger.
+            (Err(_), Parameter::Path(path)) => {
+                doc.set_text(path, value.trim())?;
+                continue;
+            }
+            (Err(_), Parameter::Named(_)) => {
+                return Err(BadInput(format!("--set {s}: {value:?} is not a number")).into())
+            }
+        };
         let delta = match &param {
             Parameter::Named(_) => value,
             Parameter::Path(_) => {
@@ -86,6 +94,7 @@ fn print_summary(
         m.name,
         super::source_label(path)
     )?;
+    writeln!(out, "ignition  {}", super::ignition_rules(m))?;
     writeln!(out, "status    {}", f.status.name())?;
     if let lv_core::flight::FlightStatus::Diverged { reason } = &f.status {
         writeln!(out, "reason    {reason}")?;

@@ -88,12 +88,48 @@ pub struct FlightPlan {
     pub azimuth_rad: f64,
     /// Pitch-over.
     pub pitchover: Pitchover,
-    /// Ignition time of stage k+1 at index k (index 0, stage 1, is lift-off: 0 s), s.
-    pub ignition_s: Vec<f64>,
+    /// Ignition rule of stage k+1 at index k (index 0, stage 1, is lift-off: clock 0 s).
+    pub ignition: Vec<IgnitionRule>,
     /// Fairing jettison.
     pub fairing_jettison: Option<FairingJettison>,
     /// Steering phases by start time.
     pub steering: Vec<SteeringPhase>,
+}
+
+/// When a stage ignites.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IgnitionRule {
+    /// At a mission time, s after lift-off.
+    Clock {
+        /// Ignition time, s.
+        time_s: f64,
+    },
+    /// At an offset from the apogee predicted from the osculating orbit, s (negative
+    /// before the apogee).
+    Apogee {
+        /// Offset, s.
+        offset_s: f64,
+    },
+}
+
+impl IgnitionRule {
+    /// The ignition time when it is fixed in advance, s.
+    pub fn clock_time_s(&self) -> Option<f64> {
+        match *self {
+            Self::Clock { time_s } => Some(time_s),
+            Self::Apogee { .. } => None,
+        }
+    }
+}
+
+impl FlightPlan {
+    /// Ignition times fixed in advance, per stage (`None` for an event-triggered one), s.
+    pub fn clock_ignition_s(&self) -> Vec<Option<f64>> {
+        self.ignition
+            .iter()
+            .map(IgnitionRule::clock_time_s)
+            .collect()
+    }
 }
 
 /// Integrator settings.
@@ -558,8 +594,8 @@ fn build_flight(
     }
     let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
     let n = vehicle.stages.len();
-    let mut ignition_s = vec![None; n];
-    ignition_s[0] = Some(0.0);
+    let mut ignition = vec![None; n];
+    ignition[0] = Some(IgnitionRule::Clock { time_s: 0.0 });
     for (k, ig) in f.ignition.iter().enumerate() {
         let key = format!("flight.ignition[{k}]");
         if !(2..=n).contains(&ig.stage) {
@@ -568,37 +604,79 @@ fn build_flight(
                 format!("must be a stage number 2..={n}, got {}", ig.stage),
             ));
         }
-        if ignition_s[ig.stage - 1].is_some() {
+        if ignition[ig.stage - 1].is_some() {
             return Err(ck.err(
                 &format!("{key}.stage"),
                 format!("stage {} is ignited twice", ig.stage),
             ));
         }
-        ignition_s[ig.stage - 1] = Some(ck.positive(&format!("{key}.time_s"), ig.time_s)?);
+        let rule = match ig.trigger {
+            IgnitionTrigger::Clock => {
+                let t = ig.time_s.ok_or_else(|| {
+                    ck.err(&format!("{key}.time_s"), "the clock trigger needs time_s")
+                })?;
+                IgnitionRule::Clock {
+                    time_s: ck.positive(&format!("{key}.time_s"), t)?,
+                }
+            }
+            IgnitionTrigger::Apogee => {
+                let o = ig.apogee_offset_s.ok_or_else(|| {
+                    ck.err(
+                        &format!("{key}.apogee_offset_s"),
+                        "the apogee trigger needs apogee_offset_s",
+                    )
+                })?;
+                IgnitionRule::Apogee {
+                    offset_s: ck.range(&format!("{key}.apogee_offset_s"), o, -600.0, 600.0)?,
+                }
+            }
+        };
+        ignition[ig.stage - 1] = Some(rule);
     }
-    let ignition_s: Vec<f64> = ignition_s
+    let ignition: Vec<IgnitionRule> = ignition
         .into_iter()
         .enumerate()
         .map(|(i, t)| {
             t.ok_or_else(|| {
                 ck.err(
                     "flight.ignition",
-                    format!("no ignition time for stage {}", i + 1),
+                    format!("no ignition for stage {}", i + 1),
                 )
             })
         })
         .collect::<Result<_, _>>()?;
-    if let Some(k) = crate::vehicle::first_non_increasing(&ignition_s) {
-        return Err(ck.err(
-            "flight.ignition",
-            format!(
-                "stage {} must ignite after stage {} ({} s), got {} s",
-                k + 2,
-                k + 1,
-                ignition_s[k],
-                ignition_s[k + 1]
-            ),
-        ));
+    // Clock ignitions in stage order, and never a clock ignition after an event-triggered
+    // one below it (its time would not be known).
+    let mut last_clock = (1, 0.0);
+    let mut event_below = None;
+    for (k, rule) in ignition.iter().enumerate().skip(1) {
+        match rule.clock_time_s() {
+            Some(t) => {
+                if let Some(e) = event_below {
+                    return Err(ck.err(
+                        "flight.ignition",
+                        format!(
+                            "stage {} ignites on the clock above stage {e}, which ignites on \
+                             an event",
+                            k + 1
+                        ),
+                    ));
+                }
+                if t <= last_clock.1 {
+                    return Err(ck.err(
+                        "flight.ignition",
+                        format!(
+                            "stage {} must ignite after stage {} ({} s), got {t} s",
+                            k + 1,
+                            last_clock.0,
+                            last_clock.1
+                        ),
+                    ));
+                }
+                last_clock = (k + 1, t);
+            }
+            None => event_below = event_below.or(Some(k + 1)),
+        }
     }
     let fairing_jettison = f
         .fairing_jettison
@@ -690,7 +768,7 @@ fn build_flight(
             end_s: end,
             angle_rad: angle.to_radians(),
         },
-        ignition_s,
+        ignition,
         fairing_jettison,
         steering,
     })

@@ -331,14 +331,34 @@ pub struct PitchoverConfig {
     pub angle_deg: f64,
 }
 
-/// `[[flight.ignition]]`.
+/// `[[flight.ignition]]`: when a stage ignites; the stage below separates then.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IgnitionConfig {
     /// Stage number, 2 and up.
     pub stage: usize,
-    /// Ignition time, s after lift-off; the stage below separates then.
-    pub time_s: f64,
+    /// The rule: `clock` (at `time_s`, the default) or `apogee` (at `apogee_offset_s` from
+    /// the osculating apogee).
+    #[serde(default)]
+    pub trigger: IgnitionTrigger,
+    /// Ignition time, s after lift-off (the `clock` rule).
+    pub time_s: Option<f64>,
+    /// Ignition time relative to the predicted apogee of the coast, s, negative before it
+    /// (the `apogee` rule). Either field may be given beside the other rule's, so that a
+    /// study can switch rules with `--set`; only the rule's own field is used.
+    pub apogee_offset_s: Option<f64>,
+}
+
+/// What starts an ignition.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IgnitionTrigger {
+    /// A fixed mission time.
+    #[default]
+    Clock,
+    /// A time relative to the apogee predicted from the osculating orbit (two-body,
+    /// Kepler's equation): the event absorbs the lower stages' performance dispersions.
+    Apogee,
 }
 
 /// `[flight.fairing_jettison]`: the first condition met.

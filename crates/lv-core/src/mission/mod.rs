@@ -9,13 +9,13 @@ mod build;
 pub mod config;
 
 pub use build::{
-    AutopilotSettings, FairingJettison, FlightPlan, IntegratorSettings, Mission, Pitchover,
-    SteeringLaw, SteeringPhase, SweepRange, Target,
+    AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, IntegratorSettings, Mission,
+    Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target,
 };
 pub use config::MissionConfig;
 
 use crate::error::MissionError;
-use crate::params::Parameter;
+use crate::params::{KeyPath, Parameter};
 use crate::vehicle::tables::parse_aero_csv;
 use crate::vehicle::AeroGrid;
 use std::collections::BTreeMap;
@@ -175,13 +175,27 @@ impl MissionDocument {
     pub fn apply(&mut self, parameter: &Parameter, delta: f64) -> Result<f64, MissionError> {
         let value = parameter
             .apply(&mut self.value, delta)
-            .map_err(|e| MissionError {
-                source_name: self.source_name.clone(),
-                key_path: e.parameter.clone(),
-                reason: e.reason,
-            })?;
+            .map_err(|e| self.key_error(e))?;
         self.text = None;
         Ok(value)
+    }
+
+    /// A parameter error as an error of this document.
+    fn key_error(&self, e: crate::params::ParamError) -> MissionError {
+        MissionError {
+            source_name: self.source_name.clone(),
+            key_path: e.parameter,
+            reason: e.reason,
+        }
+    }
+
+    /// Sets an existing text field at `path` (for example an ignition's `trigger`); the
+    /// document must be built again to use it, which validates the new text.
+    pub fn set_text(&mut self, path: &KeyPath, text: &str) -> Result<(), MissionError> {
+        path.set_text(&mut self.value, text)
+            .map_err(|e| self.key_error(e))?;
+        self.text = None;
+        Ok(())
     }
 
     /// The parsed aerodynamic grid of the CSV at `relative`, from the cache when another
@@ -285,7 +299,10 @@ mod tests {
         // GLOW: Table 2 gross masses + 302 kg payload + 170 kg fairing.
         let glow = 23_077.0 + 7_032.0 + 4_036.0 + 872.3 + 302.0 + 170.0;
         assert!((m.vehicle.glow_kg() - glow).abs() < 1e-9);
-        assert_eq!(m.flight.ignition_s, vec![0.0, 62.0, 130.0, 504.9935]);
+        assert_eq!(
+            m.flight.clock_ignition_s(),
+            vec![Some(0.0), Some(62.0), Some(130.0), Some(504.9935)]
+        );
         assert_eq!(m.sensitivity.len(), 11);
         assert!(m.estimates.len() >= 10);
         let top = m.vehicle.stages[3].x_aft_m + m.vehicle.stages[3].length_m;
@@ -344,7 +361,7 @@ mod tests {
         };
         assert!((isp(&changed) - 289.0 * 1.04).abs() < 1e-9);
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
-        assert_eq!(changed.flight.ignition_s[3], 504.9935 + 5.0);
+        assert_eq!(changed.flight.clock_ignition_s()[3], Some(504.9935 + 5.0));
         // A change that breaks a rule is caught by the same checks as a file.
         doc.apply(
             &crate::params::Parameter::Named(NamedParam::PitchoverEnd),
