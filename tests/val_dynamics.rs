@@ -5,7 +5,7 @@ use lv_core::frames::{dcm_from_quat, geodetic_to_ecef, Geodetic, Matrix3, Quater
 use lv_core::guidance::{Guidance, GuidanceMode};
 use lv_core::integrate::rk4_step;
 use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
-use lv_core::vehicle::{Propulsion, G0_M_S2};
+use lv_core::vehicle::G0_M_S2;
 
 fn mission_with(changes: &[(&str, &str)]) -> Mission {
     let mut text = DEFAULT_MISSION_TOML.to_string();
@@ -175,7 +175,7 @@ fn val_vacuum_burn_without_gravity_gives_the_tsiolkovsky_delta_v() {
         tvc_rad: [0.0, 0.0],
     }
     .pack();
-    let Propulsion::Solid(motor) = &m.vehicle.stages[0].propulsion;
+    let motor = m.vehicle.stages[0].propulsion.solid().unwrap();
     let x1 = propagate(&ctx, x0, motor.burn_time_s, motor.burn_time_s / 3065.0);
     let inertial = |x: &StateVector, t: f64| {
         let s = RigidBodyState::unpack(x);

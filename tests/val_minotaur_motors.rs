@@ -4,7 +4,7 @@
 
 use lv_core::environment::AtmosphereModel;
 use lv_core::mission::Mission;
-use lv_core::vehicle::{Propulsion, G0_M_S2};
+use lv_core::vehicle::G0_M_S2;
 
 /// Composite Simpson over [0, t_b] with `n` panels (exact per panel for the piecewise-linear
 /// shapes when the breakpoints fall on panel edges; the residual is what a user would see).
@@ -22,7 +22,7 @@ fn simpson(f: impl Fn(f64) -> f64, t_end: f64, n: usize) -> f64 {
 fn val_burned_propellant_and_impulse_of_every_motor() {
     let m = Mission::default_mission().unwrap();
     for (k, s) in m.vehicle.stages.iter().enumerate() {
-        let Propulsion::Solid(motor) = &s.propulsion;
+        let motor = s.propulsion.solid().unwrap();
         let t_b = motor.burn_time_s;
         // Panels of 1 ms keep every shape breakpoint within one panel.
         let n = (t_b * 1000.0).round() as usize;
@@ -46,7 +46,7 @@ fn val_pressure_correction_is_eq_10_at_sea_level_and_altitude() {
     let m = Mission::default_mission().unwrap();
     let atm = AtmosphereModel::UsStandard1976;
     for s in &m.vehicle.stages {
-        let Propulsion::Solid(motor) = &s.propulsion;
+        let motor = s.propulsion.solid().unwrap();
         for alt_m in [0.0, 10_000.0, 50_000.0] {
             let p = atm.state_at(alt_m).unwrap().pressure_pa;
             let t = 0.3 * motor.burn_time_s;
@@ -56,7 +56,7 @@ fn val_pressure_correction_is_eq_10_at_sea_level_and_altitude() {
     }
     // Stage 1 at sea level on average thrust: 871.19 kN − 101325 Pa × 0.829 m² = 787.19 kN,
     // 0.6 % from the 792 kN the paper's Table 2 quotes (a sea-level figure).
-    let Propulsion::Solid(s1) = &m.vehicle.stages[0].propulsion;
+    let s1 = m.vehicle.stages[0].propulsion.solid().unwrap();
     let sl = s1.average_vacuum_thrust_n() - 101_325.0 * s1.nozzle_exit_area_m2;
     assert!((sl / 792_000.0 - 1.0).abs() < 0.01, "{sl}");
 }

@@ -80,6 +80,15 @@ enum Command {
         #[command(flatten)]
         study: commands::study::StudyFlags,
     },
+    /// Fly a verification suite and compare with its reference tools: `lvs verify nesc`
+    /// (NASA's 6DOF check cases); writes nesc_comparison.csv.
+    Verify {
+        /// The suite: `nesc`.
+        suite: String,
+        /// Output folder.
+        #[arg(long, default_value = "lvs-output")]
+        out: PathBuf,
+    },
     /// Report the Earth models at the launch site.
     Site {
         /// Mission TOML file.
@@ -156,6 +165,7 @@ fn main() -> ExitCode {
             study,
         } => commands::mc::run(mission.as_deref(), samples, seed, &study),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
+        Command::Verify { suite, out } => commands::verify::run(&suite, &out),
         Command::Params { mission } => commands::params::run(mission.as_deref()),
         Command::Atmosphere {
             from_km,

@@ -9,7 +9,11 @@ use common::{default_text, lvs_in, temp_dir};
 /// Writes the default mission with `replace` → `with` (first occurrence) and runs
 /// `lvs check` and `lvs run` on it; returns stderr of `check`.
 fn rejects(name: &str, replace: &str, with: &str, key_path: &str) -> String {
-    let text = default_text();
+    rejects_in(&default_text(), name, replace, with, key_path)
+}
+
+/// As [`rejects`], starting from the mission text `text`.
+fn rejects_in(text: &str, name: &str, replace: &str, with: &str, key_path: &str) -> String {
     assert!(
         text.contains(replace),
         "test setup: {replace:?} not in the mission"
@@ -209,4 +213,43 @@ fn flight_plan_out_of_order() {
         "end_s = 6.0",
         "flight.pitchover.end_s",
     );
+}
+
+#[test]
+fn initial_states_and_rigid_bodies_are_checked() {
+    let text = std::fs::read_to_string(common::missions_dir().join("nesc/atmos_02.toml")).unwrap();
+    let err = rejects_in(
+        &text,
+        "no-rate-frame",
+        "body_rate_relative_to = \"inertial\"",
+        "",
+        "initial_state",
+    );
+    assert!(err.contains("body_rate_relative_to"), "{err}");
+    rejects_in(
+        &text,
+        "pitch",
+        "pitch_deg = 0.0",
+        "pitch_deg = 95.0",
+        "initial_state.pitch_deg",
+    );
+    let err = rejects_in(
+        &text,
+        "inertia",
+        "ixx_kg_m2 = 0.0025682174741",
+        "ixx_kg_m2 = 0.02",
+        "vehicle.stage[0].mass_model",
+    );
+    assert!(err.contains("principal moment"), "{err}");
+    // Without an initial state the brick stands on a pad and needs a launch azimuth.
+    let start = text.find("[initial_state]").unwrap();
+    let end = text.find("[[vehicle.stage]]").unwrap();
+    let err = rejects_in(
+        &text,
+        "no-initial",
+        &text[start..end],
+        "",
+        "flight.azimuth_deg",
+    );
+    assert!(err.contains("initial_state"), "{err}");
 }

@@ -5,7 +5,7 @@
 //!
 //! The state is a flat vector (see [`RigidBodyState`]); mass is not integrated because a
 //! solid motor's burned propellant is known in closed form at every instant.
-//! Not modelled (documented options for later): jet damping and the dJ/dt term.
+//! Jet damping and the dJ/dt term are the option `[dynamics] variable_mass_terms`.
 
 use crate::control::{attitude_error_body, effector_command};
 use crate::environment::{dynamic_pressure_pa, mach_number};
@@ -320,13 +320,14 @@ pub fn derivative(
     };
     // Below 1 mPa of dynamic pressure (above about 400 km on an ascent) the aerodynamic
     // force is under 10 mN and the table lookup is skipped.
-    let table = &m.vehicle.stages[ctx.bottom_stage].aero;
-    let (f_aero_body, m_aero_body, outside_table) = if qbar_pa > 1e-3 {
-        let lookup = table.lookup(mach, alpha_rad, beta_rad);
-        let (f, mo) = table.force_and_moment(&lookup.coefficients, qbar_pa, &mass.cg_body_m);
-        (f, mo, lookup.outside_table)
-    } else {
-        (Vector3::zeros(), Vector3::zeros(), false)
+    let table = m.vehicle.stages[ctx.bottom_stage].aero.as_ref();
+    let (f_aero_body, m_aero_body, outside_table) = match table {
+        Some(table) if qbar_pa > 1e-3 => {
+            let lookup = table.lookup(mach, alpha_rad, beta_rad);
+            let (f, mo) = table.force_and_moment(&lookup.coefficients, qbar_pa, &mass.cg_body_m);
+            (f, mo, lookup.outside_table)
+        }
+        _ => (Vector3::zeros(), Vector3::zeros(), false),
     };
 
     let tvc_rad = match ctx.dof {
@@ -383,11 +384,12 @@ pub fn derivative(
             // Jet damping and the rate of change of inertia (variable-mass rigid body):
             // M_jd = −ṁ (r_e²/2 · p, l² q, l² r) with l the nozzle-exit distance aft of the
             // cg and r_e the exit radius; and −(dJ/dt) ω with dJ/dt by central difference.
-            if let Some(k) = ctx.active_stage {
-                let stage = &m.vehicle.stages[k];
+            let active = ctx.active_stage.map(|k| (k, &m.vehicle.stages[k]));
+            if let Some((k, stage, motor)) =
+                active.and_then(|(k, s)| s.propulsion.solid().map(|motor| (k, s, motor)))
+            {
                 let since = t_s - ctx.ignition_s[k];
                 let mdot = stage.propulsion.mass_flow_kg_s(since);
-                let crate::vehicle::Propulsion::Solid(motor) = &stage.propulsion;
                 let exit_r2 = motor.nozzle_exit_area_m2 / std::f64::consts::PI;
                 moment += jet_damping_moment(mdot, mass.cg_body_m.x - x_nozzle_m, exit_r2, &w);
                 let dt = 1e-3;

@@ -10,10 +10,11 @@ use crate::dynamics::{derivative, Diagnostics, Dof, PhaseContext, RigidBodyState
 use crate::error::FlightError;
 use crate::frames::{
     dcm_from_quat, dcm_ned_from_ecef, euler321_from_quat, flight_path_angle_rad, geodetic_to_ecef,
-    heading_rad, quat_from_dcm, quat_from_euler321, Euler321, Vector3,
+    heading_rad, quat_from_dcm, quat_from_euler321, transport_rate_ned_rad_s, Euler321, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::{dopri5_step_from, rk4_step_from};
+use crate::mission::config::BodyRateFrame;
 use crate::mission::config::IntegratorMethod;
 use crate::mission::IgnitionRule;
 use crate::mission::Mission;
@@ -29,6 +30,8 @@ pub enum FlightStatus {
     Suborbital,
     /// The vehicle reached the ground before insertion.
     Impact,
+    /// The flight reached `flight.end_time_s` (a check case, a dropped stage).
+    Ended,
     /// The simulation could not continue.
     Diverged {
         /// Why.
@@ -43,6 +46,7 @@ impl FlightStatus {
             Self::Orbit => "orbit",
             Self::Suborbital => "suborbital",
             Self::Impact => "impact",
+            Self::Ended => "ended",
             Self::Diverged { .. } => "diverged",
         }
     }
@@ -137,6 +141,7 @@ enum Scheduled {
     Ignition(usize),
     Burnout(usize),
     FairingTime,
+    End,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -199,30 +204,22 @@ const ADAPTIVE_MAX_STEP_S: f64 = 10.0;
 
 impl<'m> Simulation<'m> {
     fn new(mission: &'m Mission, options: FlightOptions) -> Self {
-        let r_pad = geodetic_to_ecef(&mission.launch_site);
         let guidance = Guidance::new(mission);
-        let site = &mission.launch_site;
-        let q_ned_ecef = quat_from_dcm(&dcm_ned_from_ecef(site.lat_rad, site.lon_rad));
-        let q0 = quat_from_euler321(&Euler321 {
-            yaw_rad: mission.flight.azimuth_rad,
-            pitch_rad: std::f64::consts::FRAC_PI_2,
-            roll_rad: 0.0,
-        }) * q_ned_ecef;
-        let state = RigidBodyState {
-            r_ecef: r_pad,
-            v_ecef: Vector3::zeros(),
-            q_body_from_ecef: q0,
-            w_body_rad_s: dcm_from_quat(&q0) * mission.earth_rotation.omega_ecef(),
-            tvc_rad: [0.0, 0.0],
-        };
+        let state = initial_state(mission);
         let f = &mission.flight;
         // Equal times are handled in this order (the sort below is stable): staging, then
         // the fairing, then guidance changes.
-        // Burnouts are scheduled at ignition, stage 1's here.
-        let mut schedule = vec![(
-            mission.vehicle.stages[0].propulsion.nominal_burn_time_s(),
-            Scheduled::Burnout(0),
-        )];
+        // Burnouts are scheduled at ignition, stage 1's here (a stage without a motor has
+        // none).
+        let mut schedule: Vec<(f64, Scheduled)> = mission.vehicle.stages[0]
+            .propulsion
+            .nominal_burn_time_s()
+            .map(|t| (t, Scheduled::Burnout(0)))
+            .into_iter()
+            .collect();
+        if let Some(t) = f.end_time_s {
+            schedule.push((t, Scheduled::End));
+        }
         let ignition_s = crate::dynamics::clock_ignition_s(mission);
         for (k, t) in ignition_s
             .iter()
@@ -237,8 +234,10 @@ impl<'m> Simulation<'m> {
         if let Some(t) = f.fairing_jettison.and_then(|j| j.time_s) {
             schedule.push((t, Scheduled::FairingTime));
         }
-        schedule.push((f.pitchover.start_s, Scheduled::PitchoverStart));
-        schedule.push((f.pitchover.end_s, Scheduled::PitchoverEnd));
+        if let Some(p) = f.pitchover {
+            schedule.push((p.start_s, Scheduled::PitchoverStart));
+            schedule.push((p.end_s, Scheduled::PitchoverEnd));
+        }
         schedule.extend(
             f.steering
                 .iter()
@@ -246,17 +245,26 @@ impl<'m> Simulation<'m> {
                 .map(|(i, p)| (p.start_s, Scheduled::Steering(i))),
         );
         schedule.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mode = match mission.flight.initial_state {
+            None => GuidanceMode::Vertical,
+            // In the air: hold the initial attitude (with whatever effectors there are).
+            Some(_) => guidance.mode_for(
+                &crate::mission::SteeringLaw::InertialHold,
+                0.0,
+                &state.q_body_from_ecef,
+            ),
+        };
         let mut sim = Self {
             mission,
             options,
             guidance,
             t_s: 0.0,
             x: state.pack(),
-            mode: GuidanceMode::Vertical,
+            mode,
             bottom: 0,
             active: Some(0),
             fairing_on: mission.vehicle.fairing.is_some(),
-            on_pad: true,
+            on_pad: mission.flight.initial_state.is_none(),
             schedule,
             rows: Vec::new(),
             events: Vec::new(),
@@ -572,13 +580,15 @@ impl<'m> Simulation<'m> {
         self.active_burning = true;
         self.schedule
             .retain(|e| !matches!(e.1, Scheduled::Burnout(j) if j < k));
-        let burnout = self.t_s
-            + self.mission.vehicle.stages[k]
-                .propulsion
-                .nominal_burn_time_s();
-        // Before anything else at the same time: staging first.
-        let at = self.schedule.partition_point(|e| e.0 < burnout);
-        self.schedule.insert(at, (burnout, Scheduled::Burnout(k)));
+        if let Some(burn) = self.mission.vehicle.stages[k]
+            .propulsion
+            .nominal_burn_time_s()
+        {
+            let burnout = self.t_s + burn;
+            // Before anything else at the same time: staging first.
+            let at = self.schedule.partition_point(|e| e.0 < burnout);
+            self.schedule.insert(at, (burnout, Scheduled::Burnout(k)));
+        }
         if unburnt > 1e-6 {
             self.record_event(&format!(
                 "stage{}_separation_with_{unburnt:.1}_kg_unburnt",
@@ -622,6 +632,11 @@ impl<'m> Simulation<'m> {
                 if k + 1 == self.mission.vehicle.stages.len() {
                     self.insert()?;
                 }
+                Ok(())
+            }
+            Scheduled::End => {
+                self.record_event("end")?;
+                self.status = Some(FlightStatus::Ended);
                 Ok(())
             }
             Scheduled::FairingTime => {
@@ -722,6 +737,48 @@ impl<'m> Simulation<'m> {
             max_axial_accel_g: self.max_axial,
             aero_outside_table_count: self.aero_outside,
         }
+    }
+}
+
+/// The state at t = 0: standing on the pad, vertical and headed on the launch azimuth,
+/// turning with the Earth; or the mission's initial state at the launch point.
+fn initial_state(mission: &Mission) -> RigidBodyState {
+    let site = &mission.launch_site;
+    let c_ned_ecef = dcm_ned_from_ecef(site.lat_rad, site.lon_rad);
+    let q_ned_ecef = quat_from_dcm(&c_ned_ecef);
+    let omega_ecef = mission.earth_rotation.omega_ecef();
+    let (v_ned, euler) = match &mission.flight.initial_state {
+        Some(i) => (i.v_ned_mps, i.euler_ned),
+        None => (
+            Vector3::zeros(),
+            Euler321 {
+                yaw_rad: mission.flight.azimuth_rad,
+                pitch_rad: std::f64::consts::FRAC_PI_2,
+                roll_rad: 0.0,
+            },
+        ),
+    };
+    let q_body_ned = quat_from_euler321(&euler);
+    let q0 = q_body_ned * q_ned_ecef;
+    let c_body_ecef = dcm_from_quat(&q0);
+    let w_body_rad_s = match &mission.flight.initial_state {
+        None => c_body_ecef * omega_ecef,
+        Some(i) => match i.body_rate_frame {
+            BodyRateFrame::Inertial => i.w_body_rad_s,
+            // ω_body/i = ω_body/ned + ω_ned/ecef + ω_ecef/i, all in body axes.
+            BodyRateFrame::Ned => {
+                i.w_body_rad_s
+                    + dcm_from_quat(&q_body_ned) * transport_rate_ned_rad_s(site, &v_ned)
+                    + c_body_ecef * omega_ecef
+            }
+        },
+    };
+    RigidBodyState {
+        r_ecef: geodetic_to_ecef(site),
+        v_ecef: c_ned_ecef.transpose() * v_ned,
+        q_body_from_ecef: q0,
+        w_body_rad_s,
+        tvc_rad: [0.0, 0.0],
     }
 }
 

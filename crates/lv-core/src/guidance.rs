@@ -61,9 +61,10 @@ impl Guidance {
         let f = &mission.flight;
         Self {
             azimuth_rad: f.azimuth_rad,
-            pitchover_start_s: f.pitchover.start_s,
-            pitchover_end_s: f.pitchover.end_s,
-            pitchover_angle_rad: f.pitchover.angle_rad,
+            // Without a pitch-over the law is never entered.
+            pitchover_start_s: f.pitchover.map_or(0.0, |p| p.start_s),
+            pitchover_end_s: f.pitchover.map_or(1.0, |p| p.end_s),
+            pitchover_angle_rad: f.pitchover.map_or(0.0, |p| p.angle_rad),
             earth: mission.earth_rotation,
             target_inclination_rad: mission.target.map(|t| t.inclination_rad),
         }

@@ -42,17 +42,20 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         "stage name          gross_kg    prop_kg  inert_kg  isp_s  burn_s   m0_kg      mf_kg      dv_ideal_mps  T_avg_vac_kN  T_peak_vac_kN  T_avg_SL_kN  quoted_kN"
     )?;
     for (k, (s, b)) in v.stages.iter().zip(&budget).enumerate() {
-        let lv_core::vehicle::Propulsion::Solid(motor) = &s.propulsion;
+        // A stage without a motor prints zeros for its motor columns.
+        let (prop_kg, isp_s, burn_s) = s.propulsion.solid().map_or((0.0, 0.0, 0.0), |m| {
+            (m.propellant_mass_kg, m.isp_vac_s, m.burn_time_s)
+        });
         writeln!(
             out,
             "{:<5} {:<12} {:>9.1} {:>10.1} {:>9.1} {:>6.1} {:>7.1} {:>9.1} {:>10.1} {:>13.1} {:>13.2} {:>14.2} {:>12.2} {:>10}",
             k + 1,
             s.name,
             s.gross_mass_kg,
-            motor.propellant_mass_kg,
+            prop_kg,
             s.inert_mass_kg(),
-            motor.isp_vac_s,
-            motor.burn_time_s,
+            isp_s,
+            burn_s,
             b.initial_mass_kg,
             b.burnout_mass_kg,
             b.ideal_delta_v_mps,
@@ -68,23 +71,34 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         out,
         "total ideal dv {total:.1} m/s (fairing carried by stages 1..={carried}; no gravity, drag or pressure losses)"
     )?;
-    // Lift-off thrust-to-weight at the pad's pressure.
-    let pad = m.atmosphere.state_at(m.launch_site.alt_m)?;
-    let s1 = &v.stages[0];
-    let thrust0 = s1.propulsion.thrust_n(0.0, pad.pressure_pa);
-    let avg = budget[0].average_vacuum_thrust_n
-        - pad.pressure_pa
-            * match &s1.propulsion {
-                lv_core::vehicle::Propulsion::Solid(m) => m.nozzle_exit_area_m2,
-            };
-    let weight = v.glow_kg() * lv_core::vehicle::G0_M_S2;
-    writeln!(
-        out,
-        "lift-off thrust/weight {:.3} at ignition, {:.3} on average thrust (pad pressure {:.0} Pa)",
-        thrust0 / weight,
-        avg / weight,
-        pad.pressure_pa
-    )?;
+    if let Some(init) = &m.flight.initial_state {
+        let v = init.v_ned_mps;
+        writeln!(
+            out,
+            "starts in the air at {:.6} deg, {:.6} deg, {:.1} m: v_ned ({:.2}, {:.2}, {:.2}) m/s",
+            m.launch_site.lat_rad.to_degrees(),
+            m.launch_site.lon_rad.to_degrees(),
+            m.launch_site.alt_m,
+            v.x,
+            v.y,
+            v.z
+        )?;
+    } else {
+        // Lift-off thrust-to-weight at the pad's pressure.
+        let pad = m.atmosphere.state_at(m.launch_site.alt_m)?;
+        let s1 = &v.stages[0];
+        let thrust0 = s1.propulsion.thrust_n(0.0, pad.pressure_pa);
+        let avg = budget[0].average_vacuum_thrust_n
+            - pad.pressure_pa * s1.propulsion.solid().map_or(0.0, |m| m.nozzle_exit_area_m2);
+        let weight = v.glow_kg() * lv_core::vehicle::G0_M_S2;
+        writeln!(
+            out,
+            "lift-off thrust/weight {:.3} at ignition, {:.3} on average thrust (pad pressure {:.0} Pa)",
+            thrust0 / weight,
+            avg / weight,
+            pad.pressure_pa
+        )?;
+    }
     if let Some(t) = &m.target {
         writeln!(
             out,
@@ -95,6 +109,21 @@ pub fn run(path: Option<&Path>) -> Result<()> {
             t.eccentricity,
             t.altitude_tolerance_m / 1e3,
             t.inclination_tolerance_rad.to_degrees()
+        )?;
+    }
+    if m.vehicle.stages.len() > 1 {
+        writeln!(out, "ignition  {}", super::ignition_rules(&m))?;
+    }
+    if !m.dispersions.is_empty() {
+        writeln!(
+            out,
+            "dispersions ({} for lvs mc): {}",
+            m.dispersions.len(),
+            m.dispersions
+                .iter()
+                .map(|d| d.param.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         )?;
     }
     writeln!(out)?;

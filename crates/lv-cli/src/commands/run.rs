@@ -94,7 +94,9 @@ fn print_summary(
         m.name,
         super::source_label(path)
     )?;
-    writeln!(out, "ignition  {}", super::ignition_rules(m))?;
+    if m.vehicle.stages.len() > 1 {
+        writeln!(out, "ignition  {}", super::ignition_rules(m))?;
+    }
     writeln!(out, "status    {}", f.status.name())?;
     if let lv_core::flight::FlightStatus::Diverged { reason } = &f.status {
         writeln!(out, "reason    {reason}")?;

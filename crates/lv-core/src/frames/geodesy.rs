@@ -101,6 +101,23 @@ pub fn ecef_to_geodetic_and_ned(r_ecef: &Vector3) -> (Geodetic, Matrix3) {
     (geodetic, ned_from_sines(s_lat, c_lat, s_lon, c_lon))
 }
 
+/// Transport rate: the angular velocity of the NED frame relative to ECEF, in NED axes,
+/// rad/s, for a body at `p` moving at `v_ned_mps` relative to the Earth:
+/// (v_E/(R_N + h), −v_N/(R_M + h), −v_E tan φ/(R_N + h)), with the WGS-84 radii of
+/// curvature R_N = a/√(1 − e² sin²φ) (prime vertical) and R_M = a(1 − e²)/(1 − e² sin²φ)^{3/2}
+/// (meridian).
+pub fn transport_rate_ned_rad_s(p: &Geodetic, v_ned_mps: &Vector3) -> Vector3 {
+    let s = p.lat_rad.sin();
+    let w = 1.0 - E2 * s * s;
+    let r_n = A_M / w.sqrt();
+    let r_m = A_M * (1.0 - E2) / (w * w.sqrt());
+    Vector3::new(
+        v_ned_mps.y / (r_n + p.alt_m),
+        -v_ned_mps.x / (r_m + p.alt_m),
+        -v_ned_mps.y * p.lat_rad.tan() / (r_n + p.alt_m),
+    )
+}
+
 /// DCM from ECEF to the north–east–down frame at geodetic latitude/longitude (rad).
 /// Its rows are the N, E and D unit vectors in ECEF components.
 pub fn dcm_ned_from_ecef(lat_rad: f64, lon_rad: f64) -> Matrix3 {

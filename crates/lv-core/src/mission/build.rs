@@ -84,16 +84,33 @@ pub struct SteeringPhase {
 /// The flight plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlightPlan {
-    /// Launch azimuth, rad from north.
+    /// Launch azimuth, rad from north (0 for a flight from an initial state without one).
     pub azimuth_rad: f64,
-    /// Pitch-over.
-    pub pitchover: Pitchover,
+    /// Pitch-over, if any.
+    pub pitchover: Option<Pitchover>,
+    /// The motion at t = 0 when the flight starts in the air; `None`: on the pad.
+    pub initial_state: Option<InitialState>,
+    /// Time at which the flight ends (status `ended`), s.
+    pub end_time_s: Option<f64>,
     /// Ignition rule of stage k+1 at index k (index 0, stage 1, is lift-off: clock 0 s).
     pub ignition: Vec<IgnitionRule>,
     /// Fairing jettison.
     pub fairing_jettison: Option<FairingJettison>,
     /// Steering phases by start time.
     pub steering: Vec<SteeringPhase>,
+}
+
+/// The motion at the launch point at t = 0, for a flight that starts in the air.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialState {
+    /// Earth-relative velocity in NED, m/s.
+    pub v_ned_mps: Vector3,
+    /// Attitude relative to NED.
+    pub euler_ned: crate::frames::Euler321,
+    /// Body rates, body axes, rad/s, relative to `body_rate_frame`.
+    pub w_body_rad_s: Vector3,
+    /// What the body rates are relative to.
+    pub body_rate_frame: BodyRateFrame,
 }
 
 /// When a stage ignites.
@@ -275,7 +292,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         .map(|t| build_target(&ck, t))
         .transpose()?;
     let vehicle = build_vehicle(&ck, &c.vehicle, doc)?;
-    let flight = build_flight(&ck, &c.flight, &vehicle)?;
+    let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle)?;
     let integrator = build_integrator(&ck, &c.integrator, &c.output)?;
     let a = &c.autopilot;
     let autopilot = AutopilotSettings {
@@ -380,14 +397,17 @@ fn build_vehicle(
         stages.push(stage);
     }
     let top_m = x_aft_m;
-    let payload = MassProperties::point(
-        ck.non_negative("vehicle.payload.mass_kg", v.payload.mass_kg)?,
-        top_m
-            + ck.non_negative(
-                "vehicle.payload.cg_above_top_stage_m",
-                v.payload.cg_above_top_stage_m,
-            )?,
-    );
+    let payload = match &v.payload {
+        Some(p) => MassProperties::point(
+            ck.non_negative("vehicle.payload.mass_kg", p.mass_kg)?,
+            top_m
+                + ck.non_negative(
+                    "vehicle.payload.cg_above_top_stage_m",
+                    p.cg_above_top_stage_m,
+                )?,
+        ),
+        None => MassProperties::zero(),
+    };
     let fairing = v
         .fairing
         .as_ref()
@@ -402,13 +422,13 @@ fn build_vehicle(
             })
         })
         .transpose()?;
-    if let Some(f) = &fairing {
-        if v.payload.cg_above_top_stage_m > f.length_m {
+    if let (Some(f), Some(p)) = (&fairing, &v.payload) {
+        if p.cg_above_top_stage_m > f.length_m {
             return Err(ck.err(
                 "vehicle.payload.cg_above_top_stage_m",
                 format!(
                     "the payload's centre of mass ({} m) must lie inside the fairing ({} m long)",
-                    v.payload.cg_above_top_stage_m, f.length_m
+                    p.cg_above_top_stage_m, f.length_m
                 ),
             ));
         }
@@ -431,8 +451,9 @@ fn build_stage(
     let length_m = ck.positive(&key("length_m"), s.length_m)?;
     let diameter_m = ck.positive(&key("diameter_m"), s.diameter_m)?;
     let gross_mass_kg = ck.positive(&key("gross_mass_kg"), s.gross_mass_kg)?;
-    let (propulsion, quoted_thrust_n) = match s.motor.kind {
-        MotorKind::Solid => {
+    let (propulsion, quoted_thrust_n) = match s.motor.as_ref().map(|m| (m.kind, m)) {
+        None => (Propulsion::None, None),
+        Some((MotorKind::Solid, motor)) => {
             let MotorConfig {
                 propellant_mass_kg,
                 isp_vac_s,
@@ -441,7 +462,7 @@ fn build_stage(
                 thrust_shape,
                 quoted_thrust_kn,
                 ..
-            } = &s.motor;
+            } = motor;
             let m_p = ck.positive(&key("motor.propellant_mass_kg"), *propellant_mass_kg)?;
             let isp = ck.positive(&key("motor.isp_vac_s"), *isp_vac_s)?;
             let t_b = ck.positive(&key("motor.burn_time_s"), *burn_time_s)?;
@@ -537,31 +558,85 @@ fn build_stage(
             }
             StageMassModel::Table(table)
         }
+        MassModelConfig::Rigid {
+            x_cg_m,
+            ixx_kg_m2,
+            iyy_kg_m2,
+            izz_kg_m2,
+            ixy_kg_m2,
+            ixz_kg_m2,
+            iyz_kg_m2,
+        } => {
+            if m_p > 0.0 {
+                return Err(ck.err(
+                    &key("mass_model"),
+                    "a rigid mass model is for a stage without propellant; use `table`",
+                ));
+            }
+            let x = ck.range(&key("mass_model.x_cg_m"), *x_cg_m, -1e3, 1e3)?;
+            let ixx = ck.positive(&key("mass_model.ixx_kg_m2"), *ixx_kg_m2)?;
+            let iyy = ck.positive(&key("mass_model.iyy_kg_m2"), *iyy_kg_m2)?;
+            let izz = ck.positive(&key("mass_model.izz_kg_m2"), *izz_kg_m2)?;
+            let (ixy, ixz, iyz) = (*ixy_kg_m2, *ixz_kg_m2, *iyz_kg_m2);
+            for (name, v) in [("ixy_kg_m2", ixy), ("ixz_kg_m2", ixz), ("iyz_kg_m2", iyz)] {
+                ck.range(&key(&format!("mass_model.{name}")), v, -1e12, 1e12)?;
+            }
+            // Positive-integral products (Ixy = ∫xy dm) enter the tensor with a minus sign.
+            let inertia = crate::frames::Matrix3::new(
+                ixx, -ixy, -ixz, //
+                -ixy, iyy, -iyz, //
+                -ixz, -iyz, izz,
+            );
+            if inertia.symmetric_eigenvalues().iter().any(|&e| e <= 0.0)
+                || ixx + iyy < izz
+                || iyy + izz < ixx
+                || ixx + izz < iyy
+            {
+                return Err(ck.err(
+                    &key("mass_model"),
+                    "the inertia tensor is not that of a body (positive definite, each \
+                     principal moment at most the sum of the other two)",
+                ));
+            }
+            StageMassModel::Rigid(MassProperties {
+                mass_kg: gross_mass_kg,
+                cg_body_m: Vector3::new(x_aft_m + x, 0.0, 0.0),
+                inertia_cg_kg_m2: inertia,
+            })
+        }
     };
-    let a = &s.aero;
-    let aero_key = key("aero.table_csv");
-    let area = ck.positive(&key("aero.reference_area_m2"), a.reference_area_m2)?;
-    let lref = ck.positive(&key("aero.reference_length_m"), a.reference_length_m)?;
-    let mrp = ck.range(
-        &key("aero.moment_reference_x_m"),
-        a.moment_reference_x_m,
-        -1e3,
-        1e3,
-    )?;
-    let grid = doc.aero_grid(&aero_key, &a.table_csv)?;
-    let aero = crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
-        .map_err(|e| ck.model(&key("aero"), e))?;
-    let ctl = &s.control;
-    let control = ControlLimits {
-        tvc_kind: ctl.tvc,
-        tvc_max_rad: ck
-            .range(&key("control.tvc_max_deg"), ctl.tvc_max_deg, 0.0, 30.0)?
-            .to_radians(),
-        tvc_rate_max_rad_s: ck
-            .positive(&key("control.tvc_rate_max_deg_s"), ctl.tvc_rate_max_deg_s)?
-            .to_radians(),
-        rcs_torque_max_nm: ck
-            .non_negative(&key("control.rcs_torque_max_nm"), ctl.rcs_torque_max_nm)?,
+    let aero = match &s.aero {
+        None => None,
+        Some(a) => {
+            let aero_key = key("aero.table_csv");
+            let area = ck.positive(&key("aero.reference_area_m2"), a.reference_area_m2)?;
+            let lref = ck.positive(&key("aero.reference_length_m"), a.reference_length_m)?;
+            let mrp = ck.range(
+                &key("aero.moment_reference_x_m"),
+                a.moment_reference_x_m,
+                -1e3,
+                1e3,
+            )?;
+            let grid = doc.aero_grid(&aero_key, &a.table_csv)?;
+            Some(
+                crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
+                    .map_err(|e| ck.model(&key("aero"), e))?,
+            )
+        }
+    };
+    let control = match &s.control {
+        None => ControlLimits::none(),
+        Some(ctl) => ControlLimits {
+            tvc_kind: ctl.tvc,
+            tvc_max_rad: ck
+                .range(&key("control.tvc_max_deg"), ctl.tvc_max_deg, 0.0, 30.0)?
+                .to_radians(),
+            tvc_rate_max_rad_s: ck
+                .positive(&key("control.tvc_rate_max_deg_s"), ctl.tvc_rate_max_deg_s)?
+                .to_radians(),
+            rcs_torque_max_nm: ck
+                .non_negative(&key("control.rcs_torque_max_nm"), ctl.rcs_torque_max_nm)?,
+        },
     };
     Ok(Stage {
         name: s.name.clone(),
@@ -580,19 +655,80 @@ fn build_stage(
 fn build_flight(
     ck: &Checker,
     f: &FlightConfig,
+    initial: Option<&InitialStateConfig>,
     vehicle: &Vehicle,
 ) -> Result<FlightPlan, MissionError> {
-    let azimuth = ck.range("flight.azimuth_deg", f.azimuth_deg, -360.0, 360.0)?;
-    let p = &f.pitchover;
-    let start = ck.non_negative("flight.pitchover.start_s", p.start_s)?;
-    let end = ck.non_negative("flight.pitchover.end_s", p.end_s)?;
-    if end <= start {
-        return Err(ck.err(
-            "flight.pitchover.end_s",
-            format!("must be later than flight.pitchover.start_s ({start}), got {end}"),
-        ));
-    }
-    let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
+    // A launch from the pad needs an azimuth and a pitch-over; a flight from an initial
+    // state may have neither.
+    let azimuth = match (f.azimuth_deg, initial) {
+        (Some(a), _) => ck.range("flight.azimuth_deg", a, -360.0, 360.0)?,
+        (None, Some(_)) => 0.0,
+        (None, None) => {
+            return Err(ck.err(
+                "flight.azimuth_deg",
+                "a launch from the pad needs a launch azimuth (or give [initial_state])",
+            ))
+        }
+    };
+    let pitchover = match (&f.pitchover, initial) {
+        (Some(p), _) => {
+            let start = ck.non_negative("flight.pitchover.start_s", p.start_s)?;
+            let end = ck.non_negative("flight.pitchover.end_s", p.end_s)?;
+            if end <= start {
+                return Err(ck.err(
+                    "flight.pitchover.end_s",
+                    format!("must be later than flight.pitchover.start_s ({start}), got {end}"),
+                ));
+            }
+            let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
+            Some(Pitchover {
+                start_s: start,
+                end_s: end,
+                angle_rad: angle.to_radians(),
+            })
+        }
+        (None, Some(_)) => None,
+        (None, None) => {
+            return Err(ck.err(
+                "flight.pitchover",
+                "a launch from the pad needs a pitch-over (or give [initial_state])",
+            ))
+        }
+    };
+    let initial_state = initial
+        .map(|i| -> Result<InitialState, MissionError> {
+            let finite3 = |k: &str, v: [f64; 3]| {
+                if v.iter().all(|x| x.is_finite()) {
+                    Ok(Vector3::from(v))
+                } else {
+                    Err(ck.err(
+                        &format!("initial_state.{k}"),
+                        format!("must be finite, got {v:?}"),
+                    ))
+                }
+            };
+            Ok(InitialState {
+                v_ned_mps: finite3("velocity_ned_mps", i.velocity_ned_mps)?,
+                euler_ned: crate::frames::Euler321 {
+                    yaw_rad: ck
+                        .range("initial_state.yaw_deg", i.yaw_deg, -360.0, 360.0)?
+                        .to_radians(),
+                    pitch_rad: ck
+                        .range("initial_state.pitch_deg", i.pitch_deg, -90.0, 90.0)?
+                        .to_radians(),
+                    roll_rad: ck
+                        .range("initial_state.roll_deg", i.roll_deg, -360.0, 360.0)?
+                        .to_radians(),
+                },
+                w_body_rad_s: finite3("body_rate_deg_s", i.body_rate_deg_s)?.map(f64::to_radians),
+                body_rate_frame: i.body_rate_relative_to,
+            })
+        })
+        .transpose()?;
+    let end_time_s = f
+        .end_time_s
+        .map(|t| ck.positive("flight.end_time_s", t))
+        .transpose()?;
     let n = vehicle.stages.len();
     let mut ignition = vec![None; n];
     ignition[0] = Some(IgnitionRule::Clock { time_s: 0.0 });
@@ -763,11 +899,9 @@ fn build_flight(
     }
     Ok(FlightPlan {
         azimuth_rad: azimuth.to_radians(),
-        pitchover: Pitchover {
-            start_s: start,
-            end_s: end,
-            angle_rad: angle.to_radians(),
-        },
+        pitchover,
+        initial_state,
+        end_time_s,
         ignition,
         fairing_jettison,
         steering,

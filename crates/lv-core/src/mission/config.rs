@@ -19,9 +19,13 @@ pub struct MissionConfig {
     pub environment: EnvironmentConfig,
     /// Target orbit and injection accuracy limits (optional: verification cases have none).
     pub target: Option<TargetConfig>,
+    /// `[initial_state]`: the motion at the `[launch]` point when the flight starts in the
+    /// air (a check case, a dropped stage); without it the vehicle stands on the pad.
+    pub initial_state: Option<InitialStateConfig>,
     /// The vehicle.
     pub vehicle: VehicleConfig,
     /// Events and steering.
+    #[serde(default)]
     pub flight: FlightConfig,
     /// Integrator settings.
     #[serde(default)]
@@ -61,6 +65,39 @@ pub struct LaunchConfig {
     /// UT1 − UTC at the epoch, s (IERS Bulletin A); 0 when omitted.
     #[serde(default)]
     pub ut1_minus_utc_s: f64,
+}
+
+/// `[initial_state]`: velocity, attitude and body rates at the `[launch]` point at t = 0.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialStateConfig {
+    /// Earth-relative velocity in NED, m/s.
+    #[serde(default)]
+    pub velocity_ned_mps: [f64; 3],
+    /// 3-2-1 Euler angles of the body relative to NED, deg: yaw (heading).
+    #[serde(default)]
+    pub yaw_deg: f64,
+    /// Pitch, deg.
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// Roll, deg.
+    #[serde(default)]
+    pub roll_deg: f64,
+    /// Body rates (p, q, r) in body axes, deg/s.
+    #[serde(default)]
+    pub body_rate_deg_s: [f64; 3],
+    /// What the body rates are relative to.
+    pub body_rate_relative_to: BodyRateFrame,
+}
+
+/// The frame body rates are measured against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyRateFrame {
+    /// Inertial space.
+    Inertial,
+    /// The local NED frame (which turns with the Earth and with the transport rate).
+    Ned,
 }
 
 /// `[environment]`: gravity and atmosphere models.
@@ -152,8 +189,8 @@ pub struct AccuracyConfig {
 pub struct VehicleConfig {
     /// `[[vehicle.stage]]`, stage 1 first.
     pub stage: Vec<StageConfig>,
-    /// The payload.
-    pub payload: PayloadConfig,
+    /// The payload (none when omitted).
+    pub payload: Option<PayloadConfig>,
     /// The payload fairing, if any.
     pub fairing: Option<FairingConfig>,
 }
@@ -192,15 +229,16 @@ pub struct StageConfig {
     pub diameter_m: f64,
     /// Gross mass: propellant plus everything that drops with the stage, kg.
     pub gross_mass_kg: f64,
-    /// The motor.
-    pub motor: MotorConfig,
+    /// The motor (none: an unpowered stage).
+    pub motor: Option<MotorConfig>,
     /// How the stage's mass properties are obtained.
     #[serde(default)]
     pub mass_model: MassModelConfig,
-    /// Aerodynamics of the stack that flies with this stage at the bottom.
-    pub aero: AeroConfig,
-    /// Control effectors.
-    pub control: ControlConfig,
+    /// Aerodynamics of the stack that flies with this stage at the bottom (none: no
+    /// aerodynamic force or moment).
+    pub aero: Option<AeroConfig>,
+    /// Control effectors (none: no TVC and no RCS).
+    pub control: Option<ControlConfig>,
 }
 
 /// `[vehicle.stage.motor]`. A plain struct rather than a tagged enum so that errors
@@ -262,6 +300,27 @@ pub enum MassModelConfig {
         /// Path of the CSV, relative to the mission file.
         csv: String,
     },
+    /// Constant mass properties of a stage without propellant (mass: the gross mass);
+    /// the centre of mass from the stage's aft end, inertias about it in body axes.
+    Rigid {
+        /// Centre of mass above the stage's aft end, m.
+        x_cg_m: f64,
+        /// Roll inertia, kg·m².
+        ixx_kg_m2: f64,
+        /// Pitch inertia, kg·m².
+        iyy_kg_m2: f64,
+        /// Yaw inertia, kg·m².
+        izz_kg_m2: f64,
+        /// Product of inertia Ixy (positive-integral convention), kg·m².
+        #[serde(default)]
+        ixy_kg_m2: f64,
+        /// Product of inertia Ixz, kg·m².
+        #[serde(default)]
+        ixz_kg_m2: f64,
+        /// Product of inertia Iyz, kg·m².
+        #[serde(default)]
+        iyz_kg_m2: f64,
+    },
 }
 
 impl Default for MassModelConfig {
@@ -302,13 +361,15 @@ pub struct ControlConfig {
 }
 
 /// `[flight]`: events and steering.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlightConfig {
-    /// Launch azimuth, deg from north.
-    pub azimuth_deg: f64,
-    /// The pitch-over manoeuvre.
-    pub pitchover: PitchoverConfig,
+    /// Launch azimuth, deg from north (needed for a launch from the pad).
+    pub azimuth_deg: Option<f64>,
+    /// The pitch-over manoeuvre (needed for a launch from the pad).
+    pub pitchover: Option<PitchoverConfig>,
+    /// End the flight at this time, s (status `ended`), before any insertion.
+    pub end_time_s: Option<f64>,
     /// `[[flight.ignition]]` of stages 2 and up.
     #[serde(default)]
     pub ignition: Vec<IgnitionConfig>,

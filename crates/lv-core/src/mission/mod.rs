@@ -9,8 +9,8 @@ mod build;
 pub mod config;
 
 pub use build::{
-    AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, IntegratorSettings, Mission,
-    Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target,
+    AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, InitialState, IntegratorSettings,
+    Mission, Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target,
 };
 pub use config::MissionConfig;
 
@@ -356,9 +356,7 @@ mod tests {
         )
         .unwrap();
         let changed = doc.build().unwrap();
-        let isp = |m: &Mission| match &m.vehicle.stages[2].propulsion {
-            crate::vehicle::Propulsion::Solid(s) => s.isp_vac_s,
-        };
+        let isp = |m: &Mission| m.vehicle.stages[2].propulsion.solid().unwrap().isp_vac_s;
         assert!((isp(&changed) - 289.0 * 1.04).abs() < 1e-9);
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
         assert_eq!(changed.flight.clock_ignition_s()[3], Some(504.9935 + 5.0));

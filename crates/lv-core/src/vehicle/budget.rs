@@ -35,16 +35,26 @@ impl Vehicle {
             .map(|(k, s)| {
                 let m0 = s.gross_mass_kg + self.mass_above_kg(k, k < fairing_stages);
                 let mf = m0 - s.propulsion.propellant_mass_kg();
-                let Propulsion::Solid(motor) = &s.propulsion;
-                StageBudget {
-                    initial_mass_kg: m0,
-                    burnout_mass_kg: mf,
-                    ideal_delta_v_mps: motor.isp_vac_s * G0_M_S2 * (m0 / mf).ln(),
-                    average_vacuum_thrust_n: motor.average_vacuum_thrust_n(),
-                    peak_vacuum_thrust_n: motor.peak_vacuum_thrust_n(),
-                    average_sea_level_thrust_n: motor.average_vacuum_thrust_n()
-                        - P0_PA * motor.nozzle_exit_area_m2,
-                    quoted_thrust_n: s.quoted_thrust_n,
+                match &s.propulsion {
+                    Propulsion::Solid(motor) => StageBudget {
+                        initial_mass_kg: m0,
+                        burnout_mass_kg: mf,
+                        ideal_delta_v_mps: motor.isp_vac_s * G0_M_S2 * (m0 / mf).ln(),
+                        average_vacuum_thrust_n: motor.average_vacuum_thrust_n(),
+                        peak_vacuum_thrust_n: motor.peak_vacuum_thrust_n(),
+                        average_sea_level_thrust_n: motor.average_vacuum_thrust_n()
+                            - P0_PA * motor.nozzle_exit_area_m2,
+                        quoted_thrust_n: s.quoted_thrust_n,
+                    },
+                    Propulsion::None => StageBudget {
+                        initial_mass_kg: m0,
+                        burnout_mass_kg: m0,
+                        ideal_delta_v_mps: 0.0,
+                        average_vacuum_thrust_n: 0.0,
+                        peak_vacuum_thrust_n: 0.0,
+                        average_sea_level_thrust_n: 0.0,
+                        quoted_thrust_n: None,
+                    },
                 }
             })
             .collect()

@@ -12,6 +12,8 @@ pub enum TvcKind {
     Litvc,
     /// Electromechanical actuators on a gimballed nozzle.
     Ema,
+    /// No thrust-vector control.
+    None,
 }
 
 /// Effector limits of one stage.
@@ -28,6 +30,16 @@ pub struct ControlLimits {
 }
 
 impl ControlLimits {
+    /// No effectors at all: no TVC, no RCS (an uncontrolled body).
+    pub fn none() -> Self {
+        Self {
+            tvc_kind: TvcKind::None,
+            tvc_max_rad: 0.0,
+            tvc_rate_max_rad_s: 0.0,
+            rcs_torque_max_nm: 0.0,
+        }
+    }
+
     /// The deflection reached from `previous_rad` towards `command_rad` within one step of
     /// `dt_s`, respecting the rate and position limits, rad.
     pub fn limit_deflection(&self, previous_rad: f64, command_rad: f64, dt_s: f64) -> f64 {

@@ -205,6 +205,8 @@ impl SolidMotor {
 pub enum Propulsion {
     /// A solid motor burning to depletion.
     Solid(SolidMotor),
+    /// No motor: an unpowered body (a dropped sphere, a jettisoned stage).
+    None,
 }
 
 impl Propulsion {
@@ -212,6 +214,7 @@ impl Propulsion {
     pub fn thrust_n(&self, t_s: f64, p_atm_pa: f64) -> f64 {
         match self {
             Self::Solid(m) => m.thrust_n(t_s, p_atm_pa),
+            Self::None => 0.0,
         }
     }
 
@@ -219,6 +222,7 @@ impl Propulsion {
     pub fn mass_flow_kg_s(&self, t_s: f64) -> f64 {
         match self {
             Self::Solid(m) => m.mass_flow_kg_s(t_s),
+            Self::None => 0.0,
         }
     }
 
@@ -226,6 +230,7 @@ impl Propulsion {
     pub fn propellant_burned_kg(&self, t_s: f64) -> f64 {
         match self {
             Self::Solid(m) => m.propellant_burned_kg(t_s),
+            Self::None => 0.0,
         }
     }
 
@@ -233,13 +238,24 @@ impl Propulsion {
     pub fn propellant_mass_kg(&self) -> f64 {
         match self {
             Self::Solid(m) => m.propellant_mass_kg,
+            Self::None => 0.0,
         }
     }
 
-    /// Time from ignition to burnout when nothing commands a shutdown, s.
-    pub fn nominal_burn_time_s(&self) -> f64 {
+    /// Time from ignition to burnout when nothing commands a shutdown, s (`None` without
+    /// a motor: there is no burnout).
+    pub fn nominal_burn_time_s(&self) -> Option<f64> {
         match self {
-            Self::Solid(m) => m.burn_time_s,
+            Self::Solid(m) => Some(m.burn_time_s),
+            Self::None => None,
+        }
+    }
+
+    /// The solid motor, if this is one.
+    pub fn solid(&self) -> Option<&SolidMotor> {
+        match self {
+            Self::Solid(m) => Some(m),
+            Self::None => None,
         }
     }
 }

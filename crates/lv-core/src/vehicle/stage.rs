@@ -16,6 +16,8 @@ pub enum StageMassModel {
     /// An explicit table of the whole stage against propellant fraction, positions already
     /// in vehicle stations.
     Table(MassTable),
+    /// Constant mass properties (a stage without propellant), in vehicle stations.
+    Rigid(MassProperties),
 }
 
 /// One stage, positioned in the stack.
@@ -36,8 +38,9 @@ pub struct Stage {
     pub propulsion: Propulsion,
     /// Mass-property model.
     pub mass_model: StageMassModel,
-    /// Aerodynamics of the stack with this stage at the bottom.
-    pub aero: AeroTable,
+    /// Aerodynamics of the stack with this stage at the bottom (`None`: no aerodynamic
+    /// force or moment).
+    pub aero: Option<AeroTable>,
     /// Effector limits.
     pub control: ControlLimits,
     /// Thrust the source quotes, N (check value only).
@@ -59,6 +62,7 @@ impl Stage {
             StageMassModel::Table(t) => {
                 t.properties(propellant_remaining_kg / self.propulsion.propellant_mass_kg())
             }
+            StageMassModel::Rigid(p) => *p,
         }
     }
 

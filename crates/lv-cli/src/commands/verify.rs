@@ -1,0 +1,350 @@
+//! `lvs verify nesc`: fly NASA's six-degree-of-freedom check cases (NASA/TM-2015-218675)
+//! from `missions/nesc/` and compare lvs with every reference tool that ran each case, at
+//! every reference sample time. The missions and the reference histories (trimmed by
+//! `scripts/trim_nesc.py` into `tests/fixtures/nesc/`) are built into the binary, so the
+//! command runs anywhere.
+//!
+//! Per case, quantity and tool it reports the largest |lvs − tool| and when; the largest
+//! |tool − median of the other tools| (a tool far from the others is itself suspect); and
+//! the largest |lvs − median of the other tools|.
+
+use crate::output::write_atomically;
+use crate::BadInput;
+use anyhow::{Context, Result};
+use lv_core::dynamics::Dof;
+use lv_core::flight::{fly, FlightOptions, TrajectoryRow};
+use lv_core::mission::{FileSource, Mission};
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::path::Path;
+
+/// A compared quantity, in the units of the fixtures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quantity {
+    AltM,
+    LatDeg,
+    LonDeg,
+    VDownMps,
+    YawDeg,
+    PitchDeg,
+    RollDeg,
+    PDegS,
+    QDegS,
+    RDegS,
+}
+
+impl Quantity {
+    /// Column name in the fixtures and the report.
+    fn name(self) -> &'static str {
+        match self {
+            Self::AltM => "alt_m",
+            Self::LatDeg => "lat_deg",
+            Self::LonDeg => "lon_deg",
+            Self::VDownMps => "v_down_mps",
+            Self::YawDeg => "yaw_deg",
+            Self::PitchDeg => "pitch_deg",
+            Self::RollDeg => "roll_deg",
+            Self::PDegS => "p_deg_s",
+            Self::QDegS => "q_deg_s",
+            Self::RDegS => "r_deg_s",
+        }
+    }
+
+    /// Angles that wrap at ±180°.
+    fn wraps(self) -> bool {
+        matches!(self, Self::YawDeg | Self::RollDeg | Self::LonDeg)
+    }
+
+    /// The value in an lvs trajectory row.
+    fn of(self, r: &TrajectoryRow) -> f64 {
+        let w = r.state.w_body_rad_s;
+        match self {
+            Self::AltM => r.diagnostics.geodetic.alt_m,
+            Self::LatDeg => r.diagnostics.geodetic.lat_rad.to_degrees(),
+            Self::LonDeg => r.diagnostics.geodetic.lon_rad.to_degrees(),
+            Self::VDownMps => (r.diagnostics.dcm_ned_from_ecef * r.state.v_ecef).z,
+            Self::YawDeg => r.euler_ned.yaw_rad.to_degrees(),
+            Self::PitchDeg => r.euler_ned.pitch_rad.to_degrees(),
+            Self::RollDeg => r.euler_ned.roll_rad.to_degrees(),
+            Self::PDegS => w.x.to_degrees(),
+            Self::QDegS => w.y.to_degrees(),
+            Self::RDegS => w.z.to_degrees(),
+        }
+    }
+
+    /// a − b, wrapped to (−180°, 180°] for angles that wrap.
+    fn difference(self, a: f64, b: f64) -> f64 {
+        let d = a - b;
+        if self.wraps() {
+            let w = (d + 180.0).rem_euclid(360.0) - 180.0;
+            if w == -180.0 {
+                180.0
+            } else {
+                w
+            }
+        } else {
+            d
+        }
+    }
+}
+
+/// One check case: its mission, the quantities compared with the tolerances, and
+/// the reference histories by tool.
+struct CheckCase {
+    name: &'static str,
+    what: &'static str,
+    mission_toml: &'static str,
+    quantities: &'static [(Quantity, f64)],
+    references: &'static [(&'static str, &'static str)],
+}
+
+/// The committed reference histories of a case, by tool.
+macro_rules! references {
+    ($case:literal: $($tool:literal),+) => {
+        &[$((
+            $tool,
+            include_str!(concat!("../../../../tests/fixtures/nesc/", $case, "/", $tool, ".csv")),
+        )),+]
+    };
+}
+
+const CASES: &[CheckCase] = &[
+    CheckCase {
+        name: "atmos_01",
+        what: "dragless sphere dropped from 30,000 ft, WGS-84 rotating Earth with J2",
+        mission_toml: include_str!("../../../../missions/nesc/atmos_01.toml"),
+        quantities: &[
+            (Quantity::AltM, 0.1),
+            (Quantity::LatDeg, 1e-7),
+            (Quantity::LonDeg, 1e-7),
+            (Quantity::VDownMps, 0.01),
+        ],
+        references: references!("atmos_01": "sim_01", "sim_02", "sim_03", "sim_04", "sim_06"),
+    },
+    CheckCase {
+        name: "atmos_02",
+        what: "tumbling brick, no damping or drag: rotational dynamics and inertia coupling",
+        mission_toml: include_str!("../../../../missions/nesc/atmos_02.toml"),
+        quantities: &[
+            (Quantity::YawDeg, 0.1),
+            (Quantity::PitchDeg, 0.1),
+            (Quantity::RollDeg, 0.1),
+            (Quantity::PDegS, 0.01),
+            (Quantity::QDegS, 0.01),
+            (Quantity::RDegS, 0.01),
+        ],
+        references: references!("atmos_02": "sim_01", "sim_02", "sim_04", "sim_06"),
+    },
+];
+
+/// One line of the report.
+struct Comparison {
+    case: &'static str,
+    quantity: Quantity,
+    tool: &'static str,
+    tolerance: f64,
+    samples: usize,
+    max_diff: f64,
+    at_t_s: f64,
+    tool_vs_others: f64,
+    lvs_vs_others: f64,
+}
+
+/// A reference history: sample time (µs, to match lvs's output times exactly) → values by
+/// column.
+type History = BTreeMap<i64, BTreeMap<String, f64>>;
+
+fn time_key(t_s: f64) -> i64 {
+    (t_s * 1e6).round() as i64
+}
+
+fn read_history(case: &str, tool: &str, text: &str) -> Result<History> {
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let headers = reader.headers()?.clone();
+    let mut history = History::new();
+    for record in reader.records() {
+        let r = record.with_context(|| format!("{case}/{tool}.csv"))?;
+        let mut values = BTreeMap::new();
+        for (h, v) in headers.iter().zip(r.iter()) {
+            if let Ok(x) = v.parse::<f64>() {
+                values.insert(h.to_string(), x);
+            }
+        }
+        let t = *values
+            .get("t_s")
+            .with_context(|| format!("{case}/{tool}.csv: a row without t_s"))?;
+        history.insert(time_key(t), values);
+    }
+    Ok(history)
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+fn compare(case: &CheckCase) -> Result<Vec<Comparison>> {
+    let mission = Mission::from_toml_str(
+        case.mission_toml,
+        &format!("missions/nesc/{}.toml", case.name),
+        FileSource::Embedded,
+    )?;
+    let flight = fly(&mission, FlightOptions { dof: Dof::Six });
+    if flight.status.name() != "ended" {
+        anyhow::bail!(
+            "{}: the flight stopped early ({}: {:?})",
+            case.name,
+            flight.status.name(),
+            flight.status
+        );
+    }
+    let rows: BTreeMap<i64, &TrajectoryRow> =
+        flight.rows.iter().map(|r| (time_key(r.t_s), r)).collect();
+    let histories: Vec<(&'static str, History)> = case
+        .references
+        .iter()
+        .map(|(tool, text)| Ok((*tool, read_history(case.name, tool, text)?)))
+        .collect::<Result<_>>()?;
+    let mut out = Vec::new();
+    for &(q, tolerance) in case.quantities {
+        for (i, (tool, history)) in histories.iter().enumerate() {
+            let mut c = Comparison {
+                case: case.name,
+                quantity: q,
+                tool,
+                tolerance,
+                samples: 0,
+                max_diff: 0.0,
+                at_t_s: 0.0,
+                tool_vs_others: 0.0,
+                lvs_vs_others: 0.0,
+            };
+            for (t, values) in history {
+                let (Some(row), Some(&reference)) = (rows.get(t), values.get(q.name())) else {
+                    continue;
+                };
+                let ours = q.of(row);
+                c.samples += 1;
+                let d = q.difference(ours, reference).abs();
+                if d > c.max_diff {
+                    c.max_diff = d;
+                    c.at_t_s = *t as f64 * 1e-6;
+                }
+                // The other tools' median at this time, as differences from this tool's
+                // value (so that wrapping angles take the median of small numbers).
+                let others: Vec<f64> = histories
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .filter_map(|(_, (_, h))| h.get(t).and_then(|v| v.get(q.name())))
+                    .map(|&v| q.difference(v, reference))
+                    .collect();
+                if let Some(m) = median(others) {
+                    c.tool_vs_others = c.tool_vs_others.max(m.abs());
+                    c.lvs_vs_others = c
+                        .lvs_vs_others
+                        .max(q.difference(q.difference(ours, reference), m).abs());
+                }
+            }
+            if c.samples == 0 {
+                anyhow::bail!(
+                    "{}: {tool} has no sample of {} at lvs's output times",
+                    case.name,
+                    q.name()
+                );
+            }
+            out.push(c);
+        }
+    }
+    Ok(out)
+}
+
+/// Header of `nesc_comparison.csv`.
+const COLUMNS: &str = "case,quantity,tool,samples,max_abs_diff,at_t_s,tolerance,within,tool_vs_other_tools,lvs_vs_other_tools";
+
+pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
+    if suite != "nesc" {
+        return Err(BadInput(format!(
+            "unknown verification suite {suite:?}: the one there is is `nesc`"
+        ))
+        .into());
+    }
+    let mut all = Vec::new();
+    for case in CASES {
+        all.extend(compare(case)?);
+    }
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
+    let path = out_dir.join("nesc_comparison.csv");
+    write_atomically(&path, |w| {
+        writeln!(w, "{COLUMNS}")?;
+        for c in &all {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{}",
+                c.case,
+                c.quantity.name(),
+                c.tool,
+                c.samples,
+                c.max_diff,
+                c.at_t_s,
+                c.tolerance,
+                c.max_diff <= c.tolerance,
+                c.tool_vs_others,
+                c.lvs_vs_others
+            )?;
+        }
+        Ok(())
+    })?;
+    let mut out = io::stdout().lock();
+    writeln!(
+        out,
+        "NESC 6DOF check cases (NASA/TM-2015-218675): largest |lvs - tool| at the tools' sample times"
+    )?;
+    for case in CASES {
+        writeln!(out, "\n{} — {}", case.name, case.what)?;
+        writeln!(
+            out,
+            "  {:<11} {:<7} {:>8} {:>13} {:>8} {:>11}  {:>15} {:>15}",
+            "quantity",
+            "tool",
+            "samples",
+            "max |diff|",
+            "at t_s",
+            "tolerance",
+            "tool vs others",
+            "lvs vs others"
+        )?;
+        for c in all.iter().filter(|c| c.case == case.name) {
+            writeln!(
+                out,
+                "  {:<11} {:<7} {:>8} {:>13.3e} {:>8.1} {:>11.0e}  {:>15.3e} {:>15.3e}{}",
+                c.quantity.name(),
+                c.tool,
+                c.samples,
+                c.max_diff,
+                c.at_t_s,
+                c.tolerance,
+                c.tool_vs_others,
+                c.lvs_vs_others,
+                if c.max_diff <= c.tolerance {
+                    ""
+                } else {
+                    "  outside"
+                }
+            )?;
+        }
+    }
+    writeln!(out, "\nwrote {}", path.display())?;
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! lvs against NASA's 6DOF check cases (NASA/TM-2015-218675): every reference tool that ran
+//! a case, at every one of its sample times, within the verification issue's tolerances.
+//!
+//! One documented exception: in Atmos_02 (tumbling brick) tool sim_02's Euler angles drift
+//! from the other three tools by up to 3.7°, while its body rates agree with them to
+//! 0.001 deg/s. There the test asks that sim_02 be the outlier (farther than the tolerance
+//! from the median of the other tools) and that lvs be within the tolerance of that median;
+//! any other miss fails.
+
+mod common;
+
+use common::{lvs_in, temp_dir};
+use std::collections::BTreeMap;
+
+/// The tolerances, by case and quantity.
+fn tolerance(case: &str, quantity: &str) -> f64 {
+    match (case, quantity) {
+        ("atmos_01", "alt_m") => 0.1,
+        ("atmos_01", "lat_deg" | "lon_deg") => 1e-7,
+        ("atmos_01", "v_down_mps") => 0.01,
+        ("atmos_02", "yaw_deg" | "pitch_deg" | "roll_deg") => 0.1,
+        ("atmos_02", "p_deg_s" | "q_deg_s" | "r_deg_s") => 0.01,
+        other => panic!("no tolerance for {other:?}"),
+    }
+}
+
+/// The references known to disagree with the other tools (see the module comment).
+const KNOWN_OUTLIERS: &[(&str, &str, &str)] = &[
+    ("atmos_02", "yaw_deg", "sim_02"),
+    ("atmos_02", "pitch_deg", "sim_02"),
+    ("atmos_02", "roll_deg", "sim_02"),
+];
+
+#[test]
+fn val_nesc_cases_1_and_2_match_every_reference_tool() {
+    let dir = temp_dir("verify-nesc");
+    let o = lvs_in(&dir, &["verify", "nesc", "--out", "v"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut reader = csv::Reader::from_path(dir.join("v/nesc_comparison.csv")).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let mut seen: BTreeMap<(String, String), Vec<String>> = BTreeMap::new();
+    let mut outliers = Vec::new();
+    for record in reader.records() {
+        let r = record.unwrap();
+        let get = |name: &str| {
+            r.get(headers.iter().position(|h| h == name).unwrap())
+                .unwrap()
+        };
+        let num = |name: &str| get(name).parse::<f64>().unwrap();
+        let (case, quantity, tool) = (get("case"), get("quantity"), get("tool"));
+        let tol = tolerance(case, quantity);
+        // Every reference sample of a 30 s history at 0.1 s: 301 of them.
+        assert_eq!(num("samples"), 301.0, "{case} {quantity} {tool}");
+        seen.entry((case.into(), quantity.into()))
+            .or_default()
+            .push(tool.into());
+        let diff = num("max_abs_diff");
+        if diff <= tol {
+            continue;
+        }
+        assert!(
+            KNOWN_OUTLIERS.contains(&(case, quantity, tool)),
+            "{case} {quantity}: lvs differs from {tool} by {diff} (tolerance {tol}) at {} s",
+            get("at_t_s")
+        );
+        assert!(
+            num("tool_vs_other_tools") > tol,
+            "{case} {quantity}: {tool} agrees with the other tools, so lvs is the one off"
+        );
+        assert!(
+            num("lvs_vs_other_tools") <= tol,
+            "{case} {quantity}: lvs is {} from the other tools' median",
+            num("lvs_vs_other_tools")
+        );
+        outliers.push((case.to_string(), quantity.to_string(), tool.to_string()));
+    }
+    // Every quantity of both cases, against every tool that ran the case.
+    let tools = |case: &str| -> Vec<String> {
+        match case {
+            "atmos_01" => vec!["sim_01", "sim_02", "sim_03", "sim_04", "sim_06"],
+            _ => vec!["sim_01", "sim_02", "sim_04", "sim_06"],
+        }
+        .into_iter()
+        .map(String::from)
+        .collect()
+    };
+    assert_eq!(seen.len(), 10, "{seen:?}");
+    for ((case, quantity), found) in &seen {
+        assert_eq!(found, &tools(case), "{case} {quantity}");
+    }
+    // The outlier is still an outlier: if a fix to the fixtures or to lvs changes this, the
+    // README's verification table must say so.
+    assert_eq!(outliers.len(), 3, "{outliers:?}");
+}
