@@ -88,6 +88,22 @@ fn val_nesc_cases_1_and_2_match_every_reference_tool() {
     for ((case, quantity), found) in &seen {
         assert_eq!(found, &tools(case), "{case} {quantity}");
     }
+    // One figure per case and quantity, whole.
+    for (case, quantity) in seen.keys() {
+        let svg = std::fs::read_to_string(dir.join(format!("v/nesc_{case}_{quantity}.svg")))
+            .unwrap_or_else(|e| panic!("{case} {quantity}: {e}"));
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        // lvs's line: one point per output row (301) at least.
+        let longest = svg
+            .lines()
+            .filter(|l| {
+                l.contains("<polyline") && l.contains("stroke=\"#000000\" stroke-width=\"2\"")
+            })
+            .map(|l| l.matches(',').count())
+            .max()
+            .unwrap_or(0);
+        assert!(longest >= 150, "{case} {quantity}: {longest} points");
+    }
     // The outlier is still an outlier: if a fix to the fixtures or to lvs changes this, the
     // README's verification table must say so.
     assert_eq!(outliers.len(), 3, "{outliers:?}");

@@ -14,6 +14,7 @@ use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions, TrajectoryRow};
 use lv_core::mission::{FileSource, Mission};
+use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::Path;
@@ -193,7 +194,7 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     })
 }
 
-fn compare(case: &CheckCase) -> Result<Vec<Comparison>> {
+fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
     let mission = Mission::from_toml_str(
         case.mission_toml,
         &format!("missions/nesc/{}.toml", case.name),
@@ -217,6 +218,9 @@ fn compare(case: &CheckCase) -> Result<Vec<Comparison>> {
         .collect::<Result<_>>()?;
     let mut out = Vec::new();
     for &(q, tolerance) in case.quantities {
+        let svg = plot_quantity(case.name, q, tolerance, &flight.rows, &histories)?;
+        let path = out_dir.join(format!("nesc_{}_{}.svg", case.name, q.name()));
+        write_atomically(&path, |w| w.write_all(svg.as_bytes()))?;
         for (i, (tool, history)) in histories.iter().enumerate() {
             let mut c = Comparison {
                 case: case.name,
@@ -269,6 +273,149 @@ fn compare(case: &CheckCase) -> Result<Vec<Comparison>> {
     Ok(out)
 }
 
+/// Colours of the reference tools, distinct in greyscale too (dark to light).
+const TOOL_COLOURS: [RGBColor; 5] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+];
+
+/// An SVG of one quantity: lvs and every tool against time (top), and each tool minus lvs
+/// with the tolerance band (bottom).
+fn plot_quantity(
+    case: &str,
+    q: Quantity,
+    tolerance: f64,
+    rows: &[TrajectoryRow],
+    histories: &[(&'static str, History)],
+) -> Result<String> {
+    let ours: Vec<(f64, f64)> = rows.iter().map(|r| (r.t_s, q.of(r))).collect();
+    let by_time: BTreeMap<i64, f64> = ours.iter().map(|&(t, v)| (time_key(t), v)).collect();
+    // Per tool: its name, its values and its differences from lvs, as (t_s, value).
+    type Series = Vec<(f64, f64)>;
+    let tools: Vec<(&str, Series, Series)> = histories
+        .iter()
+        .map(|(tool, h)| {
+            let values: Vec<(f64, f64)> = h
+                .iter()
+                .filter_map(|(t, v)| v.get(q.name()).map(|&x| (*t as f64 * 1e-6, x)))
+                .collect();
+            let diffs = values
+                .iter()
+                .filter_map(|&(t, x)| by_time.get(&time_key(t)).map(|&o| (t, q.difference(x, o))))
+                .collect();
+            (*tool, values, diffs)
+        })
+        .collect();
+    let t_end = ours.last().map_or(1.0, |p| p.0).max(1e-3);
+    let range = |points: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = points.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        let pad = 0.05 * (hi - lo).max(1e-12);
+        (lo - pad)..(hi + pad)
+    };
+    let value_range = range(
+        &mut ours
+            .iter()
+            .map(|p| p.1)
+            .chain(tools.iter().flat_map(|t| t.1.iter().map(|p| p.1))),
+    );
+    let diff_range = range(
+        &mut tools
+            .iter()
+            .flat_map(|t| t.2.iter().map(|p| p.1))
+            .chain([-tolerance, tolerance]),
+    );
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 700)).into_drawing_area();
+        let draw = |e: &dyn std::fmt::Display| anyhow::anyhow!("plotting {case} {}: {e}", q.name());
+        root.fill(&WHITE).map_err(|e| draw(&e))?;
+        let (top, bottom) = root.split_vertically(380);
+        let mut chart = ChartBuilder::on(&top)
+            .caption(
+                format!(
+                    "NESC {case}: {} — lvs (black) and the reference tools",
+                    q.name()
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(90)
+            .build_cartesian_2d(0.0..t_end, value_range)
+            .map_err(|e| draw(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t_s")
+            .y_desc(q.name())
+            .draw()
+            .map_err(|e| draw(&e))?;
+        for (k, (tool, values, _)) in tools.iter().enumerate() {
+            let colour = TOOL_COLOURS[k % TOOL_COLOURS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    values.iter().copied(),
+                    colour.stroke_width(1),
+                ))
+                .map_err(|e| draw(&e))?
+                .label(*tool)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+        }
+        chart
+            .draw_series(LineSeries::new(ours.iter().copied(), BLACK.stroke_width(2)))
+            .map_err(|e| draw(&e))?
+            .label("lvs")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| draw(&e))?;
+        let mut chart = ChartBuilder::on(&bottom)
+            .caption(
+                format!("tool − lvs; tolerance ±{tolerance:e} dashed"),
+                ("sans-serif", 16),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(90)
+            .build_cartesian_2d(0.0..t_end, diff_range)
+            .map_err(|e| draw(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t_s")
+            .y_desc(format!("difference, {}", q.name()))
+            .draw()
+            .map_err(|e| draw(&e))?;
+        for sign in [-1.0, 1.0] {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(0.0, sign * tolerance), (t_end, sign * tolerance)],
+                    6,
+                    4,
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(|e| draw(&e))?;
+        }
+        for (k, (_, _, diffs)) in tools.iter().enumerate() {
+            let colour = TOOL_COLOURS[k % TOOL_COLOURS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    diffs.iter().copied(),
+                    colour.stroke_width(1),
+                ))
+                .map_err(|e| draw(&e))?;
+        }
+        root.present().map_err(|e| draw(&e))?;
+    }
+    Ok(svg)
+}
+
 /// Header of `nesc_comparison.csv`.
 const COLUMNS: &str = "case,quantity,tool,samples,max_abs_diff,at_t_s,tolerance,within,tool_vs_other_tools,lvs_vs_other_tools";
 
@@ -279,12 +426,12 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
         ))
         .into());
     }
-    let mut all = Vec::new();
-    for case in CASES {
-        all.extend(compare(case)?);
-    }
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
+    let mut all = Vec::new();
+    for case in CASES {
+        all.extend(compare(case, out_dir)?);
+    }
     let path = out_dir.join("nesc_comparison.csv");
     write_atomically(&path, |w| {
         writeln!(w, "{COLUMNS}")?;
@@ -345,6 +492,10 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
             )?;
         }
     }
-    writeln!(out, "\nwrote {}", path.display())?;
+    writeln!(
+        out,
+        "\nwrote {} and one nesc_<case>_<quantity>.svg per quantity",
+        path.display()
+    )?;
     Ok(())
 }
