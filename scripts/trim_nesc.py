@@ -6,8 +6,10 @@ Source: NASA/TM-2015-218675 check cases, as delivered in ../shared/nesc/ (public
 data). For each case and reference tool it keeps the time and the compared quantities, in
 one set of units:
 
-    t_s, alt_m, lat_deg, lon_deg, v_down_mps,
-    yaw_deg, pitch_deg, roll_deg, p_deg_s, q_deg_s, r_deg_s
+    t_s, alt_m, lat_deg, lon_deg, v_north_mps, v_east_mps, v_down_mps,
+    yaw_deg, pitch_deg, roll_deg, p_deg_s, q_deg_s, r_deg_s,
+    qbar_pa, aero_fx_n, aero_fz_n, aero_my_nm (aerodynamic force and moment, body axes,
+    the moment about the centre of mass)
 
 A tool's SI file (`*_si_units.csv`, converted by a third party) is used where it exists,
 else its original US-unit file converted here with exact factors (1 ft = 0.3048 m). A
@@ -31,6 +33,7 @@ FT_M = 0.3048
 CASES = {
     "atmos_01": "Atmos_01_DroppedSphere",
     "atmos_02": "Atmos_02_TumblingBrickNoDamping",
+    "atmos_17": "Atmos_17_TwoStageRocketToOrbit",
 }
 
 COLUMNS = [
@@ -38,6 +41,8 @@ COLUMNS = [
     "alt_m",
     "lat_deg",
     "lon_deg",
+    "v_north_mps",
+    "v_east_mps",
     "v_down_mps",
     "yaw_deg",
     "pitch_deg",
@@ -45,6 +50,10 @@ COLUMNS = [
     "p_deg_s",
     "q_deg_s",
     "r_deg_s",
+    "qbar_pa",
+    "aero_fx_n",
+    "aero_fz_n",
+    "aero_my_nm",
 ]
 
 # Output column -> (SI column, factor) and (US column, factor).
@@ -52,6 +61,8 @@ SI = {
     "alt_m": ("altitudeMsl_m", 1.0),
     "lat_deg": ("latitude_rad", 180.0 / math.pi),
     "lon_deg": ("longitude_rad", 180.0 / math.pi),
+    "v_north_mps": ("feVelocity_m_s_X", 1.0),
+    "v_east_mps": ("feVelocity_m_s_Y", 1.0),
     "v_down_mps": ("feVelocity_m_s_Z", 1.0),
     "yaw_deg": ("eulerAngle_rad_Yaw", 180.0 / math.pi),
     "pitch_deg": ("eulerAngle_rad_Pitch", 180.0 / math.pi),
@@ -59,11 +70,18 @@ SI = {
     "p_deg_s": ("bodyAngularRateWrtEi_rad_s_Roll", 180.0 / math.pi),
     "q_deg_s": ("bodyAngularRateWrtEi_rad_s_Pitch", 180.0 / math.pi),
     "r_deg_s": ("bodyAngularRateWrtEi_rad_s_Yaw", 180.0 / math.pi),
+    "qbar_pa": ("dynamicPressure_Pa", 1.0),
+    "aero_fx_n": ("aero_bodyForce_N_X", 1.0),
+    "aero_fz_n": ("aero_bodyForce_N_Z", 1.0),
+    "aero_my_nm": ("aero_bodyMoment_Nm_M", 1.0),
 }
+LBF_N = 4.4482216152605  # exact: 0.45359237 kg x 9.80665 m/s^2
 US = {
     "alt_m": ("altitudeMsl_ft", FT_M),
     "lat_deg": ("latitude_deg", 1.0),
     "lon_deg": ("longitude_deg", 1.0),
+    "v_north_mps": ("feVelocity_ft_s_X", FT_M),
+    "v_east_mps": ("feVelocity_ft_s_Y", FT_M),
     "v_down_mps": ("feVelocity_ft_s_Z", FT_M),
     "yaw_deg": ("eulerAngle_deg_Yaw", 1.0),
     "pitch_deg": ("eulerAngle_deg_Pitch", 1.0),
@@ -71,6 +89,10 @@ US = {
     "p_deg_s": ("bodyAngularRateWrtEi_deg_s_Roll", 1.0),
     "q_deg_s": ("bodyAngularRateWrtEi_deg_s_Pitch", 1.0),
     "r_deg_s": ("bodyAngularRateWrtEi_deg_s_Yaw", 1.0),
+    "qbar_pa": ("dynamicPressure_lbf_ft2", LBF_N / FT_M**2),
+    "aero_fx_n": ("aero_bodyForce_lbf_X", LBF_N),
+    "aero_fz_n": ("aero_bodyForce_lbf_Z", LBF_N),
+    "aero_my_nm": ("aero_bodyMoment_ftlbf_M", LBF_N * FT_M),
 }
 
 

@@ -113,7 +113,8 @@ fn the_variable_mass_terms_change_the_nominal_little() {
         lv_core::mission::FileSource::Embedded,
     )
     .unwrap();
-    assert!(m.variable_mass_terms);
+    assert!(m.variable_mass_terms.jet_damping);
+    assert_eq!(m.variable_mass_terms.inertia_rate_factor, 1.0);
     let with = fly(&m, FlightOptions { dof: Dof::Six }).insertion.unwrap();
     let (_, f) = nominal(Dof::Six);
     let without = f.insertion.unwrap();

@@ -253,3 +253,38 @@ fn initial_states_and_rigid_bodies_are_checked() {
     );
     assert!(err.contains("initial_state"), "{err}");
 }
+
+#[test]
+fn ignition_after_burnout_and_inertia_rate_options_are_checked() {
+    let dir = common::missions_dir().join("nesc");
+    let text = std::fs::read_to_string(dir.join("atmos_17.toml"))
+        .unwrap()
+        .replace("\"twostage/", &format!("\"{}/twostage/", dir.display()));
+    let delay = text
+        .lines()
+        .find(|l| l.starts_with("burnout_delay_s"))
+        .unwrap()
+        .to_string();
+    let err = rejects_in(
+        &text,
+        "no-delay",
+        &delay,
+        "",
+        "flight.ignition[0].burnout_delay_s",
+    );
+    assert!(err.contains("after_burnout"), "{err}");
+    rejects_in(
+        &text,
+        "both-vm",
+        "[integrator]",
+        "[dynamics]\nvariable_mass_terms = true\ninertia_rate_factor = 0.5\n\n[integrator]",
+        "dynamics.inertia_rate_factor",
+    );
+    rejects_in(
+        &text,
+        "factor-range",
+        "[integrator]",
+        "[dynamics]\ninertia_rate_factor = 2.0\n\n[integrator]",
+        "dynamics.inertia_rate_factor",
+    );
+}

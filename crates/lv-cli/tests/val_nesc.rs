@@ -6,6 +6,11 @@
 //! 0.001 deg/s. There the test asks that sim_02 be the outlier (farther than the tolerance
 //! from the median of the other tools) and that lvs be within the tolerance of that median;
 //! any other miss fails.
+//!
+//! Case 17 (two-stage rocket) as the DAVE-ML models specify it is outside its tolerance
+//! against its single reference, sim_06, which flew it with two conventions of its own (a
+//! reference area of π (1.5 m)² instead of 7 m², and a −½ (dJ/dt) ω term); flown with both,
+//! lvs is within the tolerance at every sample (see the README and the converter's test).
 
 mod common;
 
@@ -40,6 +45,8 @@ fn val_nesc_cases_1_and_2_match_every_reference_tool() {
     let headers = reader.headers().unwrap().clone();
     let mut seen: BTreeMap<(String, String), Vec<String>> = BTreeMap::new();
     let mut outliers = Vec::new();
+    let mut case17: BTreeMap<(String, String), f64> = BTreeMap::new();
+    let mut case17_ratio: BTreeMap<(String, String), f64> = BTreeMap::new();
     for record in reader.records() {
         let r = record.unwrap();
         let get = |name: &str| {
@@ -48,6 +55,14 @@ fn val_nesc_cases_1_and_2_match_every_reference_tool() {
         };
         let num = |name: &str| get(name).parse::<f64>().unwrap();
         let (case, quantity, tool) = (get("case"), get("quantity"), get("tool"));
+        if case.starts_with("atmos_17") {
+            // 200 s at 0.1 s; judged below, not against the case-1/2 tolerances.
+            assert_eq!(num("samples"), 2001.0, "{case} {quantity}");
+            let key = (case.to_string(), quantity.to_string());
+            case17.insert(key.clone(), num("max_abs_diff"));
+            case17_ratio.insert(key, num("worst_ratio"));
+            continue;
+        }
         let tol = tolerance(case, quantity);
         // Every reference sample of a 30 s history at 0.1 s: 301 of them.
         assert_eq!(num("samples"), 301.0, "{case} {quantity} {tool}");
@@ -85,6 +100,7 @@ fn val_nesc_cases_1_and_2_match_every_reference_tool() {
         .collect()
     };
     assert_eq!(seen.len(), 10, "{seen:?}");
+    assert_eq!(case17.len(), 9, "{case17:?}");
     for ((case, quantity), found) in &seen {
         assert_eq!(found, &tools(case), "{case} {quantity}");
     }
@@ -107,4 +123,26 @@ fn val_nesc_cases_1_and_2_match_every_reference_tool() {
     // The outlier is still an outlier: if a fix to the fixtures or to lvs changes this, the
     // README's verification table must say so.
     assert_eq!(outliers.len(), 3, "{outliers:?}");
+
+    // Case 17 as the models specify it is outside the tolerance against its one reference
+    // (see the README): sim_06 flew it with a reference area of π (1.5 m)² and a
+    // −½ (dJ/dt) ω term. Each convention accounts for part of the difference, and flown
+    // with both, lvs is within the spread (none) plus 1 % of sim_06 at every sample.
+    for quantity in ["alt_m", "speed_mps", "gamma_deg"] {
+        let key = |case: &str| (case.to_string(), quantity.to_string());
+        let (as_specified, area, both) = (
+            case17[&key("atmos_17")],
+            case17[&key("atmos_17_s7.0686")],
+            case17[&key("atmos_17_sim06")],
+        );
+        assert!(
+            both < area && area <= as_specified,
+            "{quantity}: {as_specified} as specified, {area} with the area, {both} with both"
+        );
+        let ratio = case17_ratio[&key("atmos_17_sim06")];
+        assert!(
+            ratio <= 1.0,
+            "{quantity}: {ratio} of the tolerance as sim_06 flew it"
+        );
+    }
 }

@@ -5,7 +5,8 @@
 //!
 //! The state is a flat vector (see [`RigidBodyState`]); mass is not integrated because a
 //! solid motor's burned propellant is known in closed form at every instant.
-//! Jet damping and the dJ/dt term are the option `[dynamics] variable_mass_terms`.
+//! Jet damping and the dJ/dt term are the options of `[dynamics]` (see
+//! [`crate::mission::VariableMassTerms`]).
 
 use crate::control::{attitude_error_body, effector_command};
 use crate::environment::{dynamic_pressure_pa, mach_number};
@@ -380,23 +381,26 @@ pub fn derivative(
         );
         let w = s.w_body_rad_s;
         let mut moment = m_aero_body + m_thrust_body + cmd.rcs_torque_nm;
-        if m.variable_mass_terms && thrust_n > 0.0 {
+        let vm = m.variable_mass_terms;
+        if vm.any() && thrust_n > 0.0 {
             // Jet damping and the rate of change of inertia (variable-mass rigid body):
             // M_jd = −ṁ (r_e²/2 · p, l² q, l² r) with l the nozzle-exit distance aft of the
-            // cg and r_e the exit radius; and −(dJ/dt) ω with dJ/dt by central difference.
+            // cg and r_e the exit radius; and −k (dJ/dt) ω with dJ/dt by central difference.
             let active = ctx.active_stage.map(|k| (k, &m.vehicle.stages[k]));
             if let Some((k, stage, motor)) =
                 active.and_then(|(k, s)| s.propulsion.solid().map(|motor| (k, s, motor)))
             {
                 let since = t_s - ctx.ignition_s[k];
                 let mdot = stage.propulsion.mass_flow_kg_s(since);
-                let exit_r2 = motor.nozzle_exit_area_m2 / std::f64::consts::PI;
-                moment += jet_damping_moment(mdot, mass.cg_body_m.x - x_nozzle_m, exit_r2, &w);
+                if vm.jet_damping {
+                    let exit_r2 = motor.nozzle_exit_area_m2 / std::f64::consts::PI;
+                    moment += jet_damping_moment(mdot, mass.cg_body_m.x - x_nozzle_m, exit_r2, &w);
+                }
                 let dt = 1e-3;
                 let j_dot = (stack_mass(ctx, t_s + dt).inertia_cg_kg_m2
                     - stack_mass(ctx, t_s - dt).inertia_cg_kg_m2)
                     / (2.0 * dt);
-                moment -= j_dot * w;
+                moment -= vm.inertia_rate_factor * (j_dot * w);
             }
         }
         let j_inv = j

@@ -197,6 +197,8 @@ struct Simulation<'m> {
     active_burning: bool,
     /// Ignition time of each stage, s (infinite until an event-triggered one fires).
     ignition_s: [f64; crate::dynamics::MAX_STAGES],
+    /// The insertion's status while the flight coasts on to `flight.end_time_s`.
+    insertion_status: Option<FlightStatus>,
 }
 
 /// Longest step the adaptive method may take, s.
@@ -278,6 +280,7 @@ impl<'m> Simulation<'m> {
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
             ignition_s,
+            insertion_status: None,
         };
         sim.refresh_fixed_mass();
         sim
@@ -401,7 +404,7 @@ impl<'m> Simulation<'m> {
         let mut outputs_done = 0_u64;
         // Lift-off at t = 0 when the thrust already exceeds the weight.
         let (_, d0) = derivative(&self.context(), 0.0, &self.x)?;
-        if d0.thrust_minus_weight_n > 0.0 {
+        if self.on_pad && d0.thrust_minus_weight_n > 0.0 {
             self.on_pad = false;
             self.record_event("liftoff")?;
         }
@@ -632,11 +635,23 @@ impl<'m> Simulation<'m> {
                 if k + 1 == self.mission.vehicle.stages.len() {
                     self.insert()?;
                 }
+                // The stage above may ignite after a coast from this burnout.
+                if let Some(IgnitionRule::AfterBurnout { delay_s }) =
+                    self.mission.flight.ignition.get(k + 1)
+                {
+                    if *delay_s == 0.0 {
+                        self.ignite(k + 1)?;
+                    } else {
+                        let t = self.t_s + delay_s;
+                        let at = self.schedule.partition_point(|e| e.0 < t);
+                        self.schedule.insert(at, (t, Scheduled::Ignition(k + 1)));
+                    }
+                }
                 Ok(())
             }
             Scheduled::End => {
                 self.record_event("end")?;
-                self.status = Some(FlightStatus::Ended);
+                self.status = Some(self.insertion_status.take().unwrap_or(FlightStatus::Ended));
                 Ok(())
             }
             Scheduled::FairingTime => {
@@ -672,11 +687,16 @@ impl<'m> Simulation<'m> {
             elements,
         });
         self.record_event("insertion")?;
-        self.status = Some(if elements.perigee_altitude_m() > 100_000.0 {
+        let status = if elements.perigee_altitude_m() > 100_000.0 {
             FlightStatus::Orbit
         } else {
             FlightStatus::Suborbital
-        });
+        };
+        // With an end time the flight coasts on to it and keeps this status.
+        match self.mission.flight.end_time_s {
+            None => self.status = Some(status),
+            Some(_) => self.insertion_status = Some(status),
+        }
         Ok(())
     }
 

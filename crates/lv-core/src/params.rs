@@ -150,6 +150,7 @@ impl NamedParam {
                 // The field of the entry's rule: a clock time, or the offset from apogee.
                 let field = match entries[index].get("trigger").and_then(Value::as_str) {
                     Some("apogee") => "apogee_offset_s",
+                    Some("after_burnout") => "burnout_delay_s",
                     _ => "time_s",
                 };
                 format!("flight.ignition[{index}].{field}")

@@ -41,6 +41,9 @@ pub fn ignition_rules(m: &lv_core::mission::Mission) -> String {
             IgnitionRule::Apogee { offset_s } => {
                 format!("stage {}: apogee {offset_s:+.3} s", k + 1)
             }
+            IgnitionRule::AfterBurnout { delay_s } => {
+                format!("stage {}: {delay_s} s after stage {k} burnout", k + 1)
+            }
         })
         .collect::<Vec<_>>()
         .join("; ")

@@ -32,6 +32,10 @@ enum Quantity {
     PDegS,
     QDegS,
     RDegS,
+    /// Earth-relative speed.
+    SpeedMps,
+    /// Earth-relative flight-path angle.
+    GammaDeg,
 }
 
 impl Quantity {
@@ -48,6 +52,8 @@ impl Quantity {
             Self::PDegS => "p_deg_s",
             Self::QDegS => "q_deg_s",
             Self::RDegS => "r_deg_s",
+            Self::SpeedMps => "speed_mps",
+            Self::GammaDeg => "gamma_deg",
         }
     }
 
@@ -70,6 +76,8 @@ impl Quantity {
             Self::PDegS => w.x.to_degrees(),
             Self::QDegS => w.y.to_degrees(),
             Self::RDegS => w.z.to_degrees(),
+            Self::SpeedMps => r.state.v_ecef.norm(),
+            Self::GammaDeg => r.gamma_rel_rad.to_degrees(),
         }
     }
 
@@ -95,7 +103,10 @@ struct CheckCase {
     name: &'static str,
     what: &'static str,
     mission_toml: &'static str,
-    quantities: &'static [(Quantity, f64)],
+    /// Text replacements in the mission (to fly a reference tool's own conventions).
+    variant: &'static [(&'static str, &'static str)],
+    /// Each quantity with its tolerance: absolute, plus a fraction of |reference|.
+    quantities: &'static [(Quantity, f64, f64)],
     references: &'static [(&'static str, &'static str)],
 }
 
@@ -114,11 +125,12 @@ const CASES: &[CheckCase] = &[
         name: "atmos_01",
         what: "dragless sphere dropped from 30,000 ft, WGS-84 rotating Earth with J2",
         mission_toml: include_str!("../../../../missions/nesc/atmos_01.toml"),
+        variant: &[],
         quantities: &[
-            (Quantity::AltM, 0.1),
-            (Quantity::LatDeg, 1e-7),
-            (Quantity::LonDeg, 1e-7),
-            (Quantity::VDownMps, 0.01),
+            (Quantity::AltM, 0.1, 0.0),
+            (Quantity::LatDeg, 1e-7, 0.0),
+            (Quantity::LonDeg, 1e-7, 0.0),
+            (Quantity::VDownMps, 0.01, 0.0),
         ],
         references: references!("atmos_01": "sim_01", "sim_02", "sim_03", "sim_04", "sim_06"),
     },
@@ -126,16 +138,81 @@ const CASES: &[CheckCase] = &[
         name: "atmos_02",
         what: "tumbling brick, no damping or drag: rotational dynamics and inertia coupling",
         mission_toml: include_str!("../../../../missions/nesc/atmos_02.toml"),
+        variant: &[],
         quantities: &[
-            (Quantity::YawDeg, 0.1),
-            (Quantity::PitchDeg, 0.1),
-            (Quantity::RollDeg, 0.1),
-            (Quantity::PDegS, 0.01),
-            (Quantity::QDegS, 0.01),
-            (Quantity::RDegS, 0.01),
+            (Quantity::YawDeg, 0.1, 0.0),
+            (Quantity::PitchDeg, 0.1, 0.0),
+            (Quantity::RollDeg, 0.1, 0.0),
+            (Quantity::PDegS, 0.01, 0.0),
+            (Quantity::QDegS, 0.01, 0.0),
+            (Quantity::RDegS, 0.01, 0.0),
         ],
         references: references!("atmos_02": "sim_01", "sim_02", "sim_04", "sim_06"),
     },
+    CheckCase {
+        name: "atmos_17",
+        what: "two-stage rocket to orbit, unguided, as the DAVE-ML models specify (S = 7 m^2)",
+        mission_toml: ATMOS_17,
+        variant: &[],
+        quantities: ATMOS_17_QUANTITIES,
+        references: references!("atmos_17": "sim_06"),
+    },
+    CheckCase {
+        name: "atmos_17_s7.0686",
+        what: "the same with sim_06's reference area, pi (1.5 m)^2 = 7.0686 m^2 (see the README)",
+        mission_toml: ATMOS_17,
+        variant: &[SIM06_AREA],
+        quantities: ATMOS_17_QUANTITIES,
+        references: references!("atmos_17": "sim_06"),
+    },
+    CheckCase {
+        name: "atmos_17_sim06",
+        what: "as sim_06 flew it: its reference area and a -(1/2)(dJ/dt) w term while burning",
+        mission_toml: ATMOS_17,
+        variant: &[
+            SIM06_AREA,
+            (
+                "[integrator]",
+                "[dynamics]\ninertia_rate_factor = 0.5\n\n[integrator]",
+            ),
+        ],
+        quantities: ATMOS_17_QUANTITIES,
+        references: references!("atmos_17": "sim_06"),
+    },
+];
+
+/// sim_06's aerodynamic reference area: the 3 m body's frontal area instead of the model's
+/// 7 m² (its forces over its dynamic pressure are the model's coefficients × 1.0098).
+const SIM06_AREA: (&str, &str) = (
+    "reference_area_m2 = 7.0,",
+    "reference_area_m2 = 7.0685834705770345,",
+);
+
+const ATMOS_17: &str = include_str!("../../../../missions/nesc/atmos_17.toml");
+
+/// The measure for case 17: the references' spread (none: one tool ran it) plus 1 %
+/// of the reference value, with a small absolute floor (1 m, 0.1 m/s, 0.01°) so that the
+/// first instants, where the values start from zero, are not judged on nothing.
+const ATMOS_17_QUANTITIES: &[(Quantity, f64, f64)] = &[
+    (Quantity::AltM, 1.0, 0.01),
+    (Quantity::SpeedMps, 0.1, 0.01),
+    (Quantity::GammaDeg, 0.01, 0.01),
+];
+
+/// The tables the check-case missions name, built in.
+const NESC_FILES: &[(&str, &str)] = &[
+    (
+        "twostage/aero.csv",
+        include_str!("../../../../missions/nesc/twostage/aero.csv"),
+    ),
+    (
+        "twostage/mass_stage1.csv",
+        include_str!("../../../../missions/nesc/twostage/mass_stage1.csv"),
+    ),
+    (
+        "twostage/mass_stage2.csv",
+        include_str!("../../../../missions/nesc/twostage/mass_stage2.csv"),
+    ),
 ];
 
 /// One line of the report.
@@ -144,9 +221,12 @@ struct Comparison {
     quantity: Quantity,
     tool: &'static str,
     tolerance: f64,
+    relative_tolerance: f64,
     samples: usize,
     max_diff: f64,
     at_t_s: f64,
+    /// Largest |lvs − tool| / (tolerance + relative_tolerance · |tool|): within if ≤ 1.
+    worst_ratio: f64,
     tool_vs_others: f64,
     lvs_vs_others: f64,
 }
@@ -176,6 +256,16 @@ fn read_history(case: &str, tool: &str, text: &str) -> Result<History> {
         let t = *values
             .get("t_s")
             .with_context(|| format!("{case}/{tool}.csv: a row without t_s"))?;
+        // Earth-relative speed and flight-path angle from the NED velocity.
+        if let (Some(n), Some(e), Some(d)) = (
+            values.get("v_north_mps").copied(),
+            values.get("v_east_mps").copied(),
+            values.get("v_down_mps").copied(),
+        ) {
+            let horizontal = n.hypot(e);
+            values.insert("speed_mps".into(), horizontal.hypot(d));
+            values.insert("gamma_deg".into(), (-d).atan2(horizontal).to_degrees());
+        }
         history.insert(time_key(t), values);
     }
     Ok(history)
@@ -195,13 +285,22 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
 }
 
 fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
+    let text = case
+        .variant
+        .iter()
+        .fold(case.mission_toml.to_string(), |t, (from, to)| {
+            t.replace(from, to)
+        });
     let mission = Mission::from_toml_str(
-        case.mission_toml,
+        &text,
         &format!("missions/nesc/{}.toml", case.name),
-        FileSource::Embedded,
+        FileSource::Static(NESC_FILES),
     )?;
     let flight = fly(&mission, FlightOptions { dof: Dof::Six });
-    if flight.status.name() != "ended" {
+    if matches!(
+        flight.status,
+        lv_core::flight::FlightStatus::Impact | lv_core::flight::FlightStatus::Diverged { .. }
+    ) {
         anyhow::bail!(
             "{}: the flight stopped early ({}: {:?})",
             case.name,
@@ -217,7 +316,7 @@ fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
         .map(|(tool, text)| Ok((*tool, read_history(case.name, tool, text)?)))
         .collect::<Result<_>>()?;
     let mut out = Vec::new();
-    for &(q, tolerance) in case.quantities {
+    for &(q, tolerance, relative_tolerance) in case.quantities {
         let svg = plot_quantity(case.name, q, tolerance, &flight.rows, &histories)?;
         let path = out_dir.join(format!("nesc_{}_{}.svg", case.name, q.name()));
         write_atomically(&path, |w| w.write_all(svg.as_bytes()))?;
@@ -227,9 +326,11 @@ fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
                 quantity: q,
                 tool,
                 tolerance,
+                relative_tolerance,
                 samples: 0,
                 max_diff: 0.0,
                 at_t_s: 0.0,
+                worst_ratio: 0.0,
                 tool_vs_others: 0.0,
                 lvs_vs_others: 0.0,
             };
@@ -244,6 +345,12 @@ fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
                     c.max_diff = d;
                     c.at_t_s = *t as f64 * 1e-6;
                 }
+                let allowed = tolerance + relative_tolerance * reference.abs();
+                c.worst_ratio = c.worst_ratio.max(if allowed > 0.0 {
+                    d / allowed
+                } else {
+                    f64::INFINITY
+                });
                 // The other tools' median at this time, as differences from this tool's
                 // value (so that wrapping angles take the median of small numbers).
                 let others: Vec<f64> = histories
@@ -417,7 +524,7 @@ fn plot_quantity(
 }
 
 /// Header of `nesc_comparison.csv`.
-const COLUMNS: &str = "case,quantity,tool,samples,max_abs_diff,at_t_s,tolerance,within,tool_vs_other_tools,lvs_vs_other_tools";
+const COLUMNS: &str = "case,quantity,tool,samples,max_abs_diff,at_t_s,tolerance,relative_tolerance,worst_ratio,within,tool_vs_other_tools,lvs_vs_other_tools";
 
 pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
     if suite != "nesc" {
@@ -438,7 +545,7 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
         for c in &all {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
                 c.case,
                 c.quantity.name(),
                 c.tool,
@@ -446,7 +553,9 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
                 c.max_diff,
                 c.at_t_s,
                 c.tolerance,
-                c.max_diff <= c.tolerance,
+                c.relative_tolerance,
+                c.worst_ratio,
+                c.worst_ratio <= 1.0,
                 c.tool_vs_others,
                 c.lvs_vs_others
             )?;
@@ -462,29 +571,36 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
         writeln!(out, "\n{} — {}", case.name, case.what)?;
         writeln!(
             out,
-            "  {:<11} {:<7} {:>8} {:>13} {:>8} {:>11}  {:>15} {:>15}",
+            "  {:<11} {:<7} {:>8} {:>13} {:>8} {:>11} {:>10}  {:>15} {:>15}",
             "quantity",
             "tool",
             "samples",
             "max |diff|",
             "at t_s",
             "tolerance",
+            "diff/tol",
             "tool vs others",
             "lvs vs others"
         )?;
         for c in all.iter().filter(|c| c.case == case.name) {
+            let tolerance = if c.relative_tolerance > 0.0 {
+                format!("{}%+{}", 100.0 * c.relative_tolerance, c.tolerance)
+            } else {
+                format!("{:.0e}", c.tolerance)
+            };
             writeln!(
                 out,
-                "  {:<11} {:<7} {:>8} {:>13.3e} {:>8.1} {:>11.0e}  {:>15.3e} {:>15.3e}{}",
+                "  {:<11} {:<7} {:>8} {:>13.3e} {:>8.1} {:>11} {:>10.3}  {:>15.3e} {:>15.3e}{}",
                 c.quantity.name(),
                 c.tool,
                 c.samples,
                 c.max_diff,
                 c.at_t_s,
-                c.tolerance,
+                tolerance,
+                c.worst_ratio,
                 c.tool_vs_others,
                 c.lvs_vs_others,
-                if c.max_diff <= c.tolerance {
+                if c.worst_ratio <= 1.0 {
                     ""
                 } else {
                     "  outside"

@@ -113,6 +113,23 @@ pub struct InitialState {
     pub body_rate_frame: BodyRateFrame,
 }
 
+/// The variable-mass terms of the rotational equations: jet damping
+/// −ṁ (r_e²/2 · p, l² q, l² r) and −k (dJ/dt) ω, while a motor burns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VariableMassTerms {
+    /// Jet damping on.
+    pub jet_damping: bool,
+    /// k, from 0 (the rigid body of the paper's Eq. 2) to 1.
+    pub inertia_rate_factor: f64,
+}
+
+impl VariableMassTerms {
+    /// Neither term.
+    pub fn any(&self) -> bool {
+        self.jet_damping || self.inertia_rate_factor != 0.0
+    }
+}
+
 /// When a stage ignites.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IgnitionRule {
@@ -127,6 +144,11 @@ pub enum IgnitionRule {
         /// Offset, s.
         offset_s: f64,
     },
+    /// After a coast of `delay_s` from the burnout of the stage below, s.
+    AfterBurnout {
+        /// Coast, s.
+        delay_s: f64,
+    },
 }
 
 impl IgnitionRule {
@@ -134,7 +156,7 @@ impl IgnitionRule {
     pub fn clock_time_s(&self) -> Option<f64> {
         match *self {
             Self::Clock { time_s } => Some(time_s),
-            Self::Apogee { .. } => None,
+            Self::Apogee { .. } | Self::AfterBurnout { .. } => None,
         }
     }
 }
@@ -217,8 +239,8 @@ pub struct Mission {
     pub integrator: IntegratorSettings,
     /// Autopilot gains.
     pub autopilot: AutopilotSettings,
-    /// Jet damping and dJ/dt in the rotational equations (6DOF).
-    pub variable_mass_terms: bool,
+    /// Variable-mass terms in the rotational equations (6DOF).
+    pub variable_mass_terms: VariableMassTerms,
     /// Default sweep range of every named parameter (the file's, else the paper's Table 4).
     pub sensitivity: Vec<SweepRange>,
     /// Monte Carlo dispersions from `[dispersions]`, in the file's (alphabetical) order.
@@ -320,7 +342,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         flight,
         integrator,
         autopilot,
-        variable_mass_terms: c.dynamics.variable_mass_terms,
+        variable_mass_terms: build_variable_mass_terms(&ck, &c.dynamics)?,
         sensitivity,
         dispersions,
         estimates,
@@ -766,6 +788,17 @@ fn build_flight(
                     offset_s: ck.range(&format!("{key}.apogee_offset_s"), o, -600.0, 600.0)?,
                 }
             }
+            IgnitionTrigger::AfterBurnout => {
+                let d = ig.burnout_delay_s.ok_or_else(|| {
+                    ck.err(
+                        &format!("{key}.burnout_delay_s"),
+                        "the after_burnout trigger needs burnout_delay_s",
+                    )
+                })?;
+                IgnitionRule::AfterBurnout {
+                    delay_s: ck.non_negative(&format!("{key}.burnout_delay_s"), d)?,
+                }
+            }
         };
         ignition[ig.stage - 1] = Some(rule);
     }
@@ -961,6 +994,32 @@ fn build_sensitivity(ck: &Checker, s: &SensitivityConfig) -> Result<Vec<SweepRan
             })
         })
         .collect()
+}
+
+/// `[dynamics]`: the variable-mass terms.
+fn build_variable_mass_terms(
+    ck: &Checker,
+    d: &DynamicsConfig,
+) -> Result<VariableMassTerms, MissionError> {
+    match (d.variable_mass_terms, d.inertia_rate_factor) {
+        (true, Some(_)) => Err(ck.err(
+            "dynamics.inertia_rate_factor",
+            "variable_mass_terms already includes the whole -(dJ/dt) w term: give one or the other",
+        )),
+        (true, None) => Ok(VariableMassTerms {
+            jet_damping: true,
+            inertia_rate_factor: 1.0,
+        }),
+        (false, k) => Ok(VariableMassTerms {
+            jet_damping: false,
+            inertia_rate_factor: ck.range(
+                "dynamics.inertia_rate_factor",
+                k.unwrap_or(0.0),
+                0.0,
+                1.0,
+            )?,
+        }),
+    }
 }
 
 /// `[dispersions]`: each key a named parameter or a key path to a numeric value of the

@@ -398,8 +398,9 @@ pub struct PitchoverConfig {
 pub struct IgnitionConfig {
     /// Stage number, 2 and up.
     pub stage: usize,
-    /// The rule: `clock` (at `time_s`, the default) or `apogee` (at `apogee_offset_s` from
-    /// the osculating apogee).
+    /// The rule: `clock` (at `time_s`, the default), `apogee` (at `apogee_offset_s` from
+    /// the osculating apogee) or `after_burnout` (`burnout_delay_s` after the stage below
+    /// burns out).
     #[serde(default)]
     pub trigger: IgnitionTrigger,
     /// Ignition time, s after lift-off (the `clock` rule).
@@ -408,6 +409,9 @@ pub struct IgnitionConfig {
     /// (the `apogee` rule). Either field may be given beside the other rule's, so that a
     /// study can switch rules with `--set`; only the rule's own field is used.
     pub apogee_offset_s: Option<f64>,
+    /// Coast from the burnout of the stage below to this ignition, s (the `after_burnout`
+    /// rule).
+    pub burnout_delay_s: Option<f64>,
 }
 
 /// What starts an ignition.
@@ -418,8 +422,10 @@ pub enum IgnitionTrigger {
     #[default]
     Clock,
     /// A time relative to the apogee predicted from the osculating orbit (two-body,
-    /// Kepler's equation): the event absorbs the lower stages' performance dispersions.
+    /// Kepler's equation).
     Apogee,
+    /// A coast of fixed length after the stage below burns out (to depletion).
+    AfterBurnout,
 }
 
 /// `[flight.fairing_jettison]`: the first condition met.
@@ -579,6 +585,9 @@ pub struct DynamicsConfig {
     /// the paper's Eq. 2).
     #[serde(default)]
     pub variable_mass_terms: bool,
+    /// k in a lone −k (dJ/dt) ω term without jet damping (0 when omitted), for comparing
+    /// with tools that model the variable-mass body so; not with `variable_mass_terms`.
+    pub inertia_rate_factor: Option<f64>,
 }
 
 /// `[output]`.

@@ -10,7 +10,7 @@ pub mod config;
 
 pub use build::{
     AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, InitialState, IntegratorSettings,
-    Mission, Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target,
+    Mission, Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target, VariableMassTerms,
 };
 pub use config::MissionConfig;
 
@@ -54,6 +54,8 @@ pub enum FileSource {
     Directory(PathBuf),
     /// The files embedded with the default mission.
     Embedded,
+    /// Files compiled into a program: (relative path, text).
+    Static(&'static [(&'static str, &'static str)]),
 }
 
 impl FileSource {
@@ -65,7 +67,8 @@ impl FileSource {
                 std::fs::read_to_string(&path)
                     .map_err(|e| format!("cannot read {}: {e}", path.display()))
             }
-            Self::Embedded => EMBEDDED_FILES
+            Self::Embedded => Self::Static(EMBEDDED_FILES).read(relative),
+            Self::Static(files) => files
                 .iter()
                 .find(|(name, _)| *name == relative)
                 .map(|(_, text)| text.to_string())
@@ -133,7 +136,7 @@ impl MissionDocument {
                     static EMBEDDED: std::sync::OnceLock<GridCache> = std::sync::OnceLock::new();
                     EMBEDDED.get_or_init(GridCache::default).clone()
                 }
-                FileSource::Directory(_) => GridCache::default(),
+                FileSource::Directory(_) | FileSource::Static(_) => GridCache::default(),
             },
             files,
         })
