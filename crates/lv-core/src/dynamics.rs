@@ -381,6 +381,10 @@ pub fn derivative(
         );
         let w = s.w_body_rad_s;
         let mut moment = m_aero_body + m_thrust_body + cmd.rcs_torque_nm;
+        // Rotary damping, from the rates relative to the (Earth-fixed) air.
+        if let Some(table) = table.filter(|_| qbar_pa > 1e-3) {
+            moment += table.damping_moment(qbar_pa, speed, &w_rel);
+        }
         let vm = m.variable_mass_terms;
         if vm.any() && thrust_n > 0.0 {
             // Jet damping and the rate of change of inertia (variable-mass rigid body):

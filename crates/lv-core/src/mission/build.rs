@@ -640,10 +640,20 @@ fn build_stage(
                 1e3,
             )?;
             let grid = doc.aero_grid(&aero_key, &a.table_csv)?;
-            Some(
+            let mut table =
                 crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
-                    .map_err(|e| ck.model(&key("aero"), e))?,
-            )
+                    .map_err(|e| ck.model(&key("aero"), e))?;
+            if let Some(d) = a.damping {
+                let derivative = |name: &str, v: f64| {
+                    ck.range(&key(&format!("aero.damping.{name}")), v, -1e4, 1e4)
+                };
+                table.damping = crate::vehicle::DampingDerivatives {
+                    clp: derivative("clp", d.clp)?,
+                    cmq: derivative("cmq", d.cmq)?,
+                    cnr: derivative("cnr", d.cnr)?,
+                };
+            }
+            Some(table)
         }
     };
     let control = match &s.control {

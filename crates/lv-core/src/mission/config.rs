@@ -344,6 +344,24 @@ pub struct AeroConfig {
     pub reference_length_m: f64,
     /// Moment reference point: station from the stage-1 nozzle exit plane, m.
     pub moment_reference_x_m: f64,
+    /// Rotary damping derivatives (none when omitted).
+    pub damping: Option<DampingConfig>,
+}
+
+/// `damping = { clp = ..., cmq = ..., cnr = ... }`: per radian of p L/(2V), q L/(2V),
+/// r L/(2V), with L the reference length; each 0 when omitted.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingConfig {
+    /// Roll damping ∂Cl/∂(pL/2V).
+    #[serde(default)]
+    pub clp: f64,
+    /// Pitch damping ∂Cm/∂(qL/2V).
+    #[serde(default)]
+    pub cmq: f64,
+    /// Yaw damping ∂Cn/∂(rL/2V).
+    #[serde(default)]
+    pub cnr: f64,
 }
 
 /// `[vehicle.stage.control]`.

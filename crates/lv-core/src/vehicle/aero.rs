@@ -129,9 +129,46 @@ pub struct AeroTable {
     pub reference_length_m: f64,
     /// Moment reference point, body axes from the vehicle reference point, m.
     pub moment_reference_body_m: Vector3,
+    /// Rotary damping derivatives (zero unless the mission gives them).
+    pub damping: DampingDerivatives,
+}
+
+/// Rotary damping derivatives, per radian of the non-dimensional body rates p L/(2V),
+/// q L/(2V), r L/(2V) (rates relative to the air, L the reference length).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DampingDerivatives {
+    /// Roll damping ∂Cl/∂(pL/2V).
+    pub clp: f64,
+    /// Pitch damping ∂Cm/∂(qL/2V).
+    pub cmq: f64,
+    /// Yaw damping ∂Cn/∂(rL/2V).
+    pub cnr: f64,
 }
 
 impl AeroTable {
+    /// The damping moment, body axes, N·m, at dynamic pressure `qbar_pa` and air speed
+    /// `speed_m_s`, for body rates relative to the air `w_air_body_rad_s`:
+    /// q̄ S L (Clp p̂, Cmq q̂, Cnr r̂) with p̂ = p L/(2V) and so on. Zero at rest.
+    pub fn damping_moment(
+        &self,
+        qbar_pa: f64,
+        speed_m_s: f64,
+        w_air_body_rad_s: &Vector3,
+    ) -> Vector3 {
+        if speed_m_s <= 0.0 {
+            return Vector3::zeros();
+        }
+        let l = self.reference_length_m;
+        let scale = qbar_pa * self.reference_area_m2 * l * l / (2.0 * speed_m_s);
+        let d = &self.damping;
+        scale
+            * Vector3::new(
+                d.clp * w_air_body_rad_s.x,
+                d.cmq * w_air_body_rad_s.y,
+                d.cnr * w_air_body_rad_s.z,
+            )
+    }
+
     /// Builds a table from its axes and coefficients (see [`AeroGrid::new`]).
     pub fn new(
         mach: Vec<f64>,
@@ -171,6 +208,7 @@ impl AeroTable {
             reference_area_m2,
             reference_length_m,
             moment_reference_body_m,
+            damping: DampingDerivatives::default(),
         })
     }
 

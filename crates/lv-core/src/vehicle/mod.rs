@@ -9,7 +9,7 @@ pub mod motor;
 pub mod stage;
 pub mod tables;
 
-pub use aero::{AeroCoefficients, AeroGrid, AeroLookup, AeroTable};
+pub use aero::{AeroCoefficients, AeroGrid, AeroLookup, AeroTable, DampingDerivatives};
 pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
 pub use mass::{MassProperties, MassTable, PropellantGrain};
