@@ -2,7 +2,7 @@
 """Convert the NESC two-stage rocket's DAVE-ML models (AIAA S-119; check case Atmos_17)
 into lvs tables, by evaluating the models themselves:
 
-  missions/nesc/twostage/aero.csv         body-axis coefficients on an alpha-beta grid
+  missions/nesc/twostage/aero.csv         stability-axis forces, body moments, alpha-beta grid
   missions/nesc/twostage/mass_stage1.csv  stage 1 alone against its propellant fraction
   missions/nesc/twostage/mass_stage2.csv  stage 2 with the payload against its fraction
 
@@ -19,12 +19,14 @@ The evaluator covers the subset these files use: constants (initialValue), MathM
 and gridded tables with linear interpolation, held at the ends (extrapolate="neither").
 
 Conversions (stated in the files' own terms):
-  * Aerodynamics. CL (normal to the flight path, +up) and CD (along it) are taken in
-    stability axes, CY along body Y (the files call it the total force along body Y):
-    CX = -CD cos(a) + CL sin(a), CZ = -CD sin(a) - CL cos(a); lvs's CA = -CX, CN = -CZ.
-    Moments are about the moment reference centre. The grid holds every DAVE-ML
-    breakpoint, so along beta = 0 (this flight stays in the equatorial plane) the
-    piecewise-linear CL(alpha) and CD(|alpha|) are reproduced exactly.
+  * Aerodynamics. CL (normal to the flight path, +up) and CD (along it) are written as
+    they are, for an lvs stability-axis table (header `cd,cy,c_lift`): lvs takes them in
+    stability axes with CY along body Y (the files call it the total force along body Y)
+    and turns them into body axes at the flight's alpha, CA = CD cos(a) - CL sin(a),
+    CN = CD sin(a) + CL cos(a). Moments are about the moment reference centre. The grid
+    holds every DAVE-ML breakpoint, so along beta = 0 (this flight stays in the
+    equatorial plane) the piecewise-linear CL(alpha) and CD(|alpha|) are reproduced
+    exactly; off it, CD(total alpha) is interpolated bilinearly.
   * Positions. DAVE-ML stations are metres aft of the nose of the 35 m stack; lvs
     stations are metres forward of the stage-1 nozzle exit: x_lvs = 35 - x_vrs.
   * Mass. The model interpolates the *whole stack* linearly in the burning stage's fuel
@@ -165,35 +167,31 @@ def mathml(node, value):
     raise ValueError(f"MathML element {tag} is not in the subset")
 
 
-def axis_deg(step_deg):
-    """Every DAVE-ML breakpoint (2 deg to 10, 20 deg for the moments), `step_deg` inside
-    +-10 deg, 2 deg beyond."""
-    n = round(10 / step_deg)
-    inner = [k * step_deg for k in range(-n, n + 1)]
-    outer = [-20, -18, -16, -14, -12, 12, 14, 16, 18, 20]
-    return sorted(float(v) for v in inner + outer)
-
-
-# Alpha every 0.25 deg: the body-axis CA = CD cos(a) - CL sin(a) curves (CL sin(a) grows as
-# a^2), and linear interpolation between 1-deg nodes would be 0.2 % off at 6.75 deg
-# (0.01 % at 0.25 deg). Beta, zero on this flight, every 1 deg.
-ALPHA_STEP_DEG = 0.25
-BETA_STEP_DEG = 1.0
+def axis_deg(model):
+    """Every breakpoint of the model's tables and +-20 deg: the tables are linear between
+    them (and held beyond +-10 deg for the forces), so lvs's interpolation on this grid
+    reproduces every coefficient exactly along beta = 0."""
+    nodes = {-20.0, 20.0}
+    for _, xs, _ in model.tables.values():
+        nodes.update(xs)
+    return sorted(nodes)
 
 
 def aero_rows(source):
+    """Drag and lift in stability axes, side force along body y, moments in body axes,
+    as the DAVE-ML model gives them (lvs turns the forces into body axes at the flight's
+    own alpha)."""
     model = Model(source / "twostage_aero.dml")
     rows = []
     for mach in (0.0, 100.0):
-        for alpha in axis_deg(ALPHA_STEP_DEG):
-            for beta in axis_deg(BETA_STEP_DEG):
+        for alpha in axis_deg(model):
+            for beta in axis_deg(model):
                 v = model.evaluate({"alpha": alpha, "beta": beta})
-                cl, cd, cy = v("totalCoefficientOfLift"), v("totalCoefficientOfDrag"), v("aeroBodyForceCoefficient_Y")
-                a = math.radians(alpha)
-                ca = cd * math.cos(a) - cl * math.sin(a)
-                cn = cd * math.sin(a) + cl * math.cos(a)
                 rows.append(
-                    (mach, alpha, beta, ca, cy, cn,
+                    (mach, alpha, beta,
+                     v("totalCoefficientOfDrag"),
+                     v("aeroBodyForceCoefficient_Y"),
+                     v("totalCoefficientOfLift"),
                      v("aeroBodyMomentCoefficient_Roll"),
                      v("aeroBodyMomentCoefficient_Pitch"),
                      v("aeroBodyMomentCoefficient_Yaw"))
@@ -277,8 +275,9 @@ def main():
     out = Path(sys.argv[2]) if len(sys.argv) > 2 else OUT
     out.mkdir(parents=True, exist_ok=True)
     aero, aero_refs = aero_rows(source)
-    write_csv(out / "aero.csv", ["mach", "alpha_deg", "beta_deg", "ca", "cy", "cn", "cl", "cm", "cln"],
-              aero, "twostage_aero.dml (NESC Atmos_17), body axes, moments about the moment reference centre")
+    write_csv(out / "aero.csv", ["mach", "alpha_deg", "beta_deg", "cd", "cy", "c_lift", "cl", "cm", "cln"],
+              aero, "twostage_aero.dml (NESC Atmos_17): drag and lift in stability axes, CY along body y, "
+              "moments about the moment reference centre")
     stage1, stage2, mass_refs, _ = mass_rows(source)
     header = ["propellant_fraction", "mass_kg", "x_cg_m", "ixx_kg_m2", "iyy_kg_m2", "izz_kg_m2"]
     write_csv(out / "mass_stage1.csv", header, stage1,

@@ -83,8 +83,9 @@ def _dcm_body_from_ned(yaw, pitch, roll):
 def test_val_body_axis_coefficients_match_sim06_up_to_its_reference_area():
     """sim_06's aerodynamic forces, divided by its dynamic pressure and the model's 7 m^2,
     are the converted table's coefficients at sim_06's own angle of attack times
-    pi (1.5 m)^2 / 7 m^2 = 1.00980: same conventions (alpha, stability-axis lift and drag,
-    body-axis forces), but sim_06 used the 3 m body's frontal area as the reference."""
+    pi (1.5 m)^2 / 7 m^2 = 1.00980, to 2e-5: same conventions (alpha, stability-axis lift
+    and drag, body-axis forces), but sim_06 used the 3 m body's frontal area as the
+    reference."""
     rows = _read_csv(ROOT / "tests" / "fixtures" / "nesc" / "atmos_17" / "sim_06.csv")
     aero = [r for r in _read_csv(TWOSTAGE / "aero.csv") if float(r["mach"]) == 0.0 and float(r["beta_deg"]) == 0.0]
     alphas = [float(r["alpha_deg"]) for r in aero]
@@ -103,10 +104,14 @@ def test_val_body_axis_coefficients_match_sim06_up_to_its_reference_area():
         q = float(r["qbar_pa"])
         cn_ref = -float(r["aero_fz_n"]) / (q * 7.0)
         ca_ref = -float(r["aero_fx_n"]) / (q * 7.0)
-        cn = conv.interp1(alphas, [float(a["cn"]) for a in aero], alpha)
-        ca = conv.interp1(alphas, [float(a["ca"]) for a in aero], alpha)
-        assert math.isclose(cn_ref / cn, ratio, rel_tol=3e-4), (t, alpha, cn_ref / cn)
-        assert math.isclose(ca_ref / ca, ratio, rel_tol=3e-4), (t, alpha, ca_ref / ca)
+        # The table's stability-axis drag and lift, turned into body axes as lvs does.
+        cd = conv.interp1(alphas, [float(a["cd"]) for a in aero], alpha)
+        c_lift = conv.interp1(alphas, [float(a["c_lift"]) for a in aero], alpha)
+        a = math.radians(alpha)
+        ca = cd * math.cos(a) - c_lift * math.sin(a)
+        cn = cd * math.sin(a) + c_lift * math.cos(a)
+        assert math.isclose(cn_ref / cn, ratio, rel_tol=2e-5), (t, alpha, cn_ref / cn)
+        assert math.isclose(ca_ref / ca, ratio, rel_tol=2e-5), (t, alpha, ca_ref / ca)
         checked += 1
     assert checked > 100, checked
 

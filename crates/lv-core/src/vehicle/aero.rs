@@ -7,6 +7,11 @@
 //! point, positive by the right-hand rule about +x, +y, +z. With dynamic pressure q,
 //! reference area S and reference length L_ref:
 //! F_body = q S (−CA, CY, −CN), M_mrp = q S L_ref (Cl, Cm, Cn).
+//!
+//! A table may instead give the forces as drag CD and lift CL in stability axes (with CY
+//! along body y, as DAVE-ML's models do): they are interpolated as given and turned into
+//! body axes at the flight's own α, CA = CD cos α − CL sin α, CN = CD sin α + CL cos α, so
+//! piecewise-linear drag and lift polars are reproduced exactly.
 
 use crate::error::ModelError;
 use crate::frames::Vector3;
@@ -64,6 +69,18 @@ pub struct AeroGrid {
     beta_rad: Vec<f64>,
     /// Coefficients at node (i_mach, i_alpha, i_beta), index (i_mach·nα + i_alpha)·nβ + i_beta.
     values: Vec<[f64; 6]>,
+    /// The axes of the force coefficients.
+    pub axes: CoefficientAxes,
+}
+
+/// The axes in which a table gives its force coefficients.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum CoefficientAxes {
+    /// CA, CY, CN in body axes.
+    #[default]
+    Body,
+    /// CD and CL in stability axes, CY along body y: the slots of CA and CN hold CD and CL.
+    Stability,
 }
 
 impl AeroGrid {
@@ -112,6 +129,7 @@ impl AeroGrid {
             alpha_rad,
             beta_rad,
             values: values.into_iter().map(AeroCoefficients::to_array).collect(),
+            axes: CoefficientAxes::Body,
         })
     }
 }
@@ -233,6 +251,13 @@ impl AeroTable {
                     }
                 }
             }
+        }
+        if g.axes == CoefficientAxes::Stability {
+            // Drag and lift (in the CA and CN slots) into body axes at this α.
+            let (s, co) = alpha_rad.sin_cos();
+            let (cd, c_lift) = (c[0], c[2]);
+            c[0] = cd * co - c_lift * s;
+            c[2] = cd * s + c_lift * co;
         }
         AeroLookup {
             coefficients: AeroCoefficients::from_array(c),

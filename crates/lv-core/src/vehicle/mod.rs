@@ -9,7 +9,9 @@ pub mod motor;
 pub mod stage;
 pub mod tables;
 
-pub use aero::{AeroCoefficients, AeroGrid, AeroLookup, AeroTable, DampingDerivatives};
+pub use aero::{
+    AeroCoefficients, AeroGrid, AeroLookup, AeroTable, CoefficientAxes, DampingDerivatives,
+};
 pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
 pub use mass::{MassProperties, MassTable, PropellantGrain};

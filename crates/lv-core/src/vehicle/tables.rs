@@ -17,6 +17,19 @@ pub const AERO_COLUMNS: [&str; 9] = [
     "cm",
     "cln",
 ];
+/// Header of an aerodynamic table with drag and lift in stability axes (CY along body y);
+/// `c_lift` is the lift coefficient, `cl` the rolling moment as in [`AERO_COLUMNS`].
+pub const AERO_STABILITY_COLUMNS: [&str; 9] = [
+    "mach",
+    "alpha_deg",
+    "beta_deg",
+    "cd",
+    "cy",
+    "c_lift",
+    "cl",
+    "cm",
+    "cln",
+];
 /// Header of a stage mass table (x_cg from the stage's aft end).
 pub const MASS_COLUMNS: [&str; 6] = [
     "propellant_fraction",
@@ -88,10 +101,20 @@ fn sorted_unique(values: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
-/// Parses an aerodynamic table (columns [`AERO_COLUMNS`]); the nodes must fill the full
+/// Parses an aerodynamic table (columns [`AERO_COLUMNS`], or [`AERO_STABILITY_COLUMNS`]
+/// for drag and lift in stability axes); the nodes must fill the full
 /// (Mach × α × β) grid exactly once.
 pub fn parse_aero_csv(text: &str) -> Result<AeroGrid, ModelError> {
-    let rows = read_rows(text, &AERO_COLUMNS)?;
+    // The header says which axes the forces are in.
+    let stability = text
+        .lines()
+        .find(|l| !l.trim_start().starts_with('#') && !l.trim().is_empty())
+        .is_some_and(|h| h.split(',').any(|c| c.trim() == "c_lift"));
+    let rows = if stability {
+        read_rows(text, &AERO_STABILITY_COLUMNS)?
+    } else {
+        read_rows(text, &AERO_COLUMNS)?
+    };
     let mach = sorted_unique(rows.iter().map(|r| r[0]));
     let alpha = sorted_unique(rows.iter().map(|r| r[1]));
     let beta = sorted_unique(rows.iter().map(|r| r[2]));
@@ -125,7 +148,7 @@ pub fn parse_aero_csv(text: &str) -> Result<AeroGrid, ModelError> {
             cn_yaw: r[8],
         });
     }
-    AeroGrid::new(
+    let mut grid = AeroGrid::new(
         mach,
         alpha.iter().map(|a| a.to_radians()).collect(),
         beta.iter().map(|b| b.to_radians()).collect(),
@@ -133,7 +156,11 @@ pub fn parse_aero_csv(text: &str) -> Result<AeroGrid, ModelError> {
             .into_iter()
             .map(|v| v.expect("grid filled"))
             .collect(),
-    )
+    )?;
+    if stability {
+        grid.axes = super::aero::CoefficientAxes::Stability;
+    }
+    Ok(grid)
 }
 
 /// Parses a stage mass table (columns [`MASS_COLUMNS`], rows in increasing propellant
@@ -168,6 +195,28 @@ mod tests {
 2.0,0,0,0.25,0,0,0,0,0
 2.0,10,0,0.27,0,0.40,0,-0.6,0
 ";
+
+    #[test]
+    fn stability_axis_tables_turn_drag_and_lift_into_body_axes_at_the_flight_alpha() {
+        // CD 0.3 and CL 0.1/deg·α, linear between α = 0 and 10°: at 6.5° the body-axis
+        // coefficients are exactly CA = CD cos α − CL sin α, CN = CD sin α + CL cos α.
+        let text = "mach,alpha_deg,beta_deg,cd,cy,c_lift,cl,cm,cln
+0,0,0,0.3,0,0,0,0,0
+0,10,0,0.3,0,1.0,0,-0.3,0
+";
+        let grid = std::sync::Arc::new(parse_aero_csv(text).unwrap());
+        assert_eq!(grid.axes, crate::vehicle::CoefficientAxes::Stability);
+        let t = AeroTable::from_grid(grid, 1.0, 1.0, Vector3::zeros()).unwrap();
+        let a = 6.5f64.to_radians();
+        let c = t.lookup(0.0, a, 0.0).coefficients;
+        let (cd, cl) = (0.3, 0.65);
+        assert!((c.ca - (cd * a.cos() - cl * a.sin())).abs() < 1e-15);
+        assert!((c.cn - (cd * a.sin() + cl * a.cos())).abs() < 1e-15);
+        assert!((c.cm + 0.195).abs() < 1e-15);
+        // A body-axis file is read as body axes.
+        let body = parse_aero_csv(AERO).unwrap();
+        assert_eq!(body.axes, crate::vehicle::CoefficientAxes::Body);
+    }
 
     #[test]
     fn aero_csv_fills_the_grid_in_any_row_order() {
