@@ -67,9 +67,14 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         )?;
     }
     let total: f64 = budget.iter().map(|b| b.ideal_delta_v_mps).sum();
+    let fairing = if v.fairing.is_some() {
+        format!("fairing carried by stages 1..={carried}; ")
+    } else {
+        String::new()
+    };
     writeln!(
         out,
-        "total ideal dv {total:.1} m/s (fairing carried by stages 1..={carried}; no gravity, drag or pressure losses)"
+        "total ideal dv {total:.1} m/s ({fairing}no gravity, drag or pressure losses)"
     )?;
     if let Some(init) = &m.flight.initial_state {
         let v = init.v_ned_mps;
