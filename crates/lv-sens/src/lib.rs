@@ -8,12 +8,15 @@
 //!   mission from the document (it never reaches into the integrator), a failing case
 //!   becoming a record with its status rather than an abort;
 //! - [`record`]: one record per case, emitted in case order whatever the thread count, and
-//!   its CSV row.
+//!   its CSV row;
+//! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences (the
+//!   engine of `lvs target`, which is still to come).
 
 pub mod cases;
 pub mod executor;
 pub mod monte_carlo;
 pub mod record;
+pub mod targeting;
 
 pub use cases::{oat_cases, Case, CaseSource};
 pub use executor::{run_case, run_cases, ExecutorError, ExecutorOptions, FlightHook, Hooks};
