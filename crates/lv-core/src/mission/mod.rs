@@ -84,10 +84,12 @@ pub struct MissionDocument {
     pub source_name: String,
     /// Where its tables live.
     pub files: FileSource,
-    /// The document.
+    /// The document. It may be changed directly; [`MissionDocument::build`] always builds
+    /// what it holds.
     pub value: toml::Value,
-    /// The original text while the document is unchanged (for line/column in errors).
-    text: Option<String>,
+    /// The original text and the value parsed from it, used for line/column in errors
+    /// while `value` is still that value.
+    text: Option<(String, toml::Value)>,
     /// Aerodynamic grids already parsed, by relative path; shared by clones, so a sweep
     /// parses each table once however many cases it builds.
     aero_grids: GridCache,
@@ -128,8 +130,8 @@ impl MissionDocument {
             toml::from_str(text).map_err(|e| toml_error(source_name, text, "<file>".into(), &e))?;
         Ok(Self {
             source_name: source_name.to_string(),
+            text: Some((text.to_string(), value.clone())),
             value,
-            text: Some(text.to_string()),
             aero_grids: match files {
                 // The embedded tables never change: one cache for the whole process.
                 FileSource::Embedded => {
@@ -152,19 +154,18 @@ impl MissionDocument {
             }
         };
         match &self.text {
-            Some(text) => {
+            // From the text only while the value is the one parsed from it.
+            Some((text, parsed)) if *parsed == self.value => {
                 serde_path_to_error::deserialize(toml::Deserializer::new(text)).map_err(|e| {
                     let path = at(e.path().to_string());
                     toml_error(&self.source_name, text, path, e.inner())
                 })
             }
-            None => {
-                serde_path_to_error::deserialize(self.value.clone()).map_err(|e| MissionError {
-                    source_name: self.source_name.clone(),
-                    key_path: at(e.path().to_string()),
-                    reason: e.inner().message().trim().replace('\n', "; "),
-                })
-            }
+            _ => serde_path_to_error::deserialize(self.value.clone()).map_err(|e| MissionError {
+                source_name: self.source_name.clone(),
+                key_path: at(e.path().to_string()),
+                reason: e.inner().message().trim().replace('\n', "; "),
+            }),
         }
     }
 
@@ -291,6 +292,19 @@ mod tests {
         assert!(DEFAULT_MISSION_TOML.contains(replace), "{replace}");
         let text = DEFAULT_MISSION_TOML.replacen(replace, with, 1);
         Mission::from_toml_str(&text, "x.toml", FileSource::Embedded)
+    }
+
+    #[test]
+    fn a_value_changed_directly_is_what_gets_built() {
+        // Changing the public value tree (not through apply) must not be shadowed by the
+        // original text kept for error positions.
+        let mut doc = MissionDocument::default_mission().unwrap();
+        KeyPath::parse("flight.ignition[2].time_s")
+            .unwrap()
+            .set(&mut doc.value, 510.0)
+            .unwrap();
+        let m = doc.build().unwrap();
+        assert_eq!(m.flight.clock_ignition_s()[3], Some(510.0));
     }
 
     #[test]
