@@ -141,7 +141,7 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
                 "d_alt_m": d_alt,
                 "d_v_mps": i.v_inertial_mps - t.velocity_mps,
                 "d_incl_deg": d_incl.to_degrees(),
-                "within_limits": d_alt.abs() <= t.altitude_tolerance_m && d_incl.abs() <= t.inclination_tolerance_rad,
+                "within_limits": t.within_limits(i.alt_m, i.elements.inclination_rad),
             })
         }
         _ => Value::Null,

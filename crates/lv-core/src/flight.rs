@@ -670,12 +670,7 @@ impl<'m> Simulation<'m> {
             .mission
             .earth_rotation
             .ecef_to_eci(self.t_s, &s.r_ecef, &s.v_ecef);
-        let mu = match self.mission.gravity {
-            crate::environment::GravityModel::PointMass { mu_m3_s2 }
-            | crate::environment::GravityModel::J2 { mu_m3_s2, .. } => mu_m3_s2,
-            crate::environment::GravityModel::None => crate::frames::wgs84::GM_M3_S2,
-        };
-        let elements = OrbitalElements::from_state(&r_eci, &v_eci, mu);
+        let elements = OrbitalElements::from_state(&r_eci, &v_eci, self.mu_m3_s2());
         let (_, d) = derivative(&self.context(), self.t_s, &self.x)?;
         self.insertion = Some(Insertion {
             t_s: self.t_s,

@@ -139,11 +139,9 @@ pub struct Deltas {
 pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
     let i = r.insertion.as_ref()?;
     let d_alt_m = i.alt_m - nominal.alt_m;
-    let within_limits = r.target.is_some_and(|t| {
-        (i.alt_m - t.altitude_m).abs() <= t.altitude_tolerance_m
-            && (i.inclination_deg - t.inclination_rad.to_degrees()).abs()
-                <= t.inclination_tolerance_rad.to_degrees()
-    });
+    let within_limits = r
+        .target
+        .is_some_and(|t| t.within_limits(i.alt_m, i.inclination_deg.to_radians()));
     Some(Deltas {
         d_alt_m,
         d_alt_pct: 100.0 * d_alt_m / nominal.alt_m,

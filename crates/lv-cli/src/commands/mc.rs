@@ -1,10 +1,10 @@
 //! `lvs mc`: Monte Carlo dispersions from the mission's `[dispersions]`; writes `mc.csv`
 //! (one row per sample, sample 0 the nominal) and `mc_summary.json`.
 
-use super::study::StudyFlags;
+use super::study::{StudyFlags, StudyTable};
 use crate::output::write_atomically;
 use crate::BadInput;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use lv_core::params::Distribution;
 use lv_sens::record::{mc_columns, mc_row, INSERTION_COLUMNS};
 use lv_sens::MonteCarlo;
@@ -40,9 +40,9 @@ pub fn run(path: Option<&Path>, samples: usize, seed: u64, flags: &StudyFlags) -
         format!("mc {study:?}"),
     );
     let outcome = run.execute(&study, |r, nominal| mc_row(r, nominal, n_params))?;
-    let table = read_table(&outcome.path)?;
+    let table = StudyTable::read(&outcome.path)?;
     let dof_name = if flags.dof == 3 { "3dof" } else { "6dof" };
-    let summary = summarize(&table, &study, &mission.name, dof_name);
+    let summary = summarize(&table, &study, &mission.name, dof_name)?;
     let summary_path = flags.out.join("mc_summary.json");
     write_atomically(&summary_path, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
@@ -64,38 +64,6 @@ pub fn run(path: Option<&Path>, samples: usize, seed: u64, flags: &StudyFlags) -
         summary_path.display()
     )?;
     Ok(())
-}
-
-/// `mc.csv` read back: column name → values per row (None where empty).
-struct Table {
-    columns: BTreeMap<String, Vec<Option<f64>>>,
-    status: Vec<String>,
-    within: Vec<bool>,
-}
-
-fn read_table(path: &Path) -> Result<Table> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
-    let mut t = Table {
-        columns: headers.iter().map(|h| (h.clone(), Vec::new())).collect(),
-        status: Vec::new(),
-        within: Vec::new(),
-    };
-    for record in reader.records() {
-        let r = record.with_context(|| format!("reading {}", path.display()))?;
-        for (h, v) in headers.iter().zip(r.iter()) {
-            match h.as_str() {
-                "status" => t.status.push(v.to_string()),
-                "within_limits" => t.within.push(v == "true"),
-                _ => {}
-            }
-            if let Some(c) = t.columns.get_mut(h) {
-                c.push(v.parse::<f64>().ok());
-            }
-        }
-    }
-    Ok(t)
 }
 
 /// Mean, sample standard deviation, extremes and the 1st/99th percentiles (linear
@@ -130,29 +98,27 @@ fn statistics(values: &[f64]) -> Value {
     })
 }
 
-fn summarize(t: &Table, study: &MonteCarlo, mission: &str, dof: &str) -> Value {
+fn summarize(t: &StudyTable, study: &MonteCarlo, mission: &str, dof: &str) -> Result<Value> {
     // Row 0 is the nominal; the statistics are over the samples.
-    let samples = t.status.len().saturating_sub(1);
-    let column = |name: &str| -> Vec<f64> {
-        t.columns
-            .get(name)
-            .map(|c| c.iter().skip(1).flatten().copied().collect())
-            .unwrap_or_default()
+    let status = t.texts("status")?;
+    let samples = status.len().saturating_sub(1);
+    let column = |name: &str| -> Result<Vec<f64>> {
+        Ok(t.numbers(name)?.into_iter().skip(1).flatten().collect())
     };
     let mut quantities = Map::new();
     for name in INSERTION_COLUMNS
         .iter()
         .chain(&["d_alt_m", "d_v_mps", "d_incl_deg"])
     {
-        quantities.insert(name.to_string(), statistics(&column(name)));
+        quantities.insert(name.to_string(), statistics(&column(name)?));
     }
     let mut drawn = Map::new();
     for d in &study.dispersions {
-        drawn.insert(d.column_name(), statistics(&column(&d.column_name())));
+        drawn.insert(d.column_name(), statistics(&column(&d.column_name())?));
     }
     let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
-    for s in t.status.iter().skip(1) {
-        *counts.entry(s.as_str()).or_default() += 1;
+    for s in status.iter().skip(1) {
+        *counts.entry(s).or_default() += 1;
     }
     let fraction = |n: usize| {
         if samples == 0 {
@@ -161,15 +127,18 @@ fn summarize(t: &Table, study: &MonteCarlo, mission: &str, dof: &str) -> Value {
             n as f64 / samples as f64
         }
     };
-    let within = t.within.iter().skip(1).filter(|w| **w).count();
-    let nominal: Map<String, Value> = INSERTION_COLUMNS
-        .iter()
-        .map(|c| {
-            let v = t.columns.get(*c).and_then(|v| v.first().copied().flatten());
-            (c.to_string(), v.map_or(Value::Null, Value::from))
-        })
-        .collect();
-    json!({
+    let within = t
+        .flags("within_limits")?
+        .into_iter()
+        .skip(1)
+        .filter(|w| *w)
+        .count();
+    let mut nominal = Map::new();
+    for c in INSERTION_COLUMNS {
+        let v = t.numbers(c)?.first().copied().flatten();
+        nominal.insert(c.to_string(), v.map_or(Value::Null, Value::from));
+    }
+    Ok(json!({
         "mission": mission,
         "dof": dof,
         "seed": study.seed,
@@ -194,7 +163,7 @@ fn summarize(t: &Table, study: &MonteCarlo, mission: &str, dof: &str) -> Value {
         "fraction_within_limits": fraction(within),
         "insertion": quantities,
         "drawn": drawn,
-    })
+    }))
 }
 
 fn print_summary(out: &mut dyn Write, s: &Value) -> io::Result<()> {

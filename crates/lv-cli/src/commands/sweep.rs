@@ -1,8 +1,8 @@
 //! `lvs sweep`: one-at-a-time sensitivity study.
 
-use super::study::StudyFlags;
+use super::study::{StudyFlags, StudyTable};
 use crate::BadInput;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use lv_core::params::{NamedParam, Parameter};
 use lv_sens::cases::{linspace, oat_cases};
 use lv_sens::record::{csv_row, SWEEP_COLUMNS};
@@ -114,46 +114,32 @@ struct SweepRow {
     inclination_deg: Option<f64>,
 }
 
-/// Reads the finished file back: the summary is the file's, whether or not it was resumed.
+/// The rows of the finished file.
 fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers = reader.headers()?.clone();
-    let column = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("{}: no column {name}", path.display()))
-    };
-    let [param, delta, alt, d_alt, d_pct, within, v, incl] = [
-        "param",
+    let t = StudyTable::read(path)?;
+    let (param, within) = (t.texts("param")?, t.flags("within_limits")?);
+    let [delta, alt, d_alt, d_pct, v, incl] = [
         "delta",
         "alt_m",
         "d_alt_m",
         "d_alt_pct",
-        "within_limits",
         "v_inertial_mps",
         "inclination_deg",
     ]
-    .map(column);
-    let (param, delta, alt, d_alt, d_pct, within, v, incl) =
-        (param?, delta?, alt?, d_alt?, d_pct?, within?, v?, incl?);
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let r = record.with_context(|| format!("reading {}", path.display()))?;
-        let number = |i: usize| r.get(i).and_then(|s| s.parse::<f64>().ok());
-        rows.push(SweepRow {
-            param: r.get(param).unwrap_or_default().to_string(),
-            delta: number(delta).unwrap_or(f64::NAN),
-            alt_m: number(alt),
-            d_alt_m: number(d_alt),
-            d_alt_pct: number(d_pct),
-            within_limits: r.get(within) == Some("true"),
-            v_inertial_mps: number(v),
-            inclination_deg: number(incl),
-        });
-    }
-    Ok(rows)
+    .map(|name| t.numbers(name));
+    let (delta, alt, d_alt, d_pct, v, incl) = (delta?, alt?, d_alt?, d_pct?, v?, incl?);
+    Ok((0..param.len())
+        .map(|k| SweepRow {
+            param: param[k].to_string(),
+            delta: delta[k].unwrap_or(f64::NAN),
+            alt_m: alt[k],
+            d_alt_m: d_alt[k],
+            d_alt_pct: d_pct[k],
+            within_limits: within[k],
+            v_inertial_mps: v[k],
+            inclination_deg: incl[k],
+        })
+        .collect())
 }
 
 fn print_summary(out: &mut dyn Write, rows: &[SweepRow], path: &Path) -> io::Result<()> {

@@ -29,6 +29,15 @@ pub struct Target {
     pub inclination_tolerance_rad: f64,
 }
 
+impl Target {
+    /// Whether an insertion at `alt_m` (m) and inclination `inclination_rad` (rad) lies
+    /// within the injection accuracy limits.
+    pub fn within_limits(&self, alt_m: f64, inclination_rad: f64) -> bool {
+        (alt_m - self.altitude_m).abs() <= self.altitude_tolerance_m
+            && (inclination_rad - self.inclination_rad).abs() <= self.inclination_tolerance_rad
+    }
+}
+
 /// The pitch-over manoeuvre.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pitchover {

@@ -90,13 +90,23 @@ pub struct MissionDocument {
     /// The original text and the value parsed from it, used for line/column in errors
     /// while `value` is still that value.
     text: Option<(String, toml::Value)>,
-    /// Aerodynamic grids already parsed, by relative path; shared by clones, so a sweep
-    /// parses each table once however many cases it builds.
-    aero_grids: GridCache,
+    /// Tables already read (and aerodynamic grids already parsed), by relative path;
+    /// shared by clones, so a sweep reads each file once however many cases it builds,
+    /// and every case sees the same version of it.
+    tables: TableCache,
 }
 
-/// Parsed aerodynamic grids by relative path.
-type GridCache = Arc<Mutex<BTreeMap<String, Arc<AeroGrid>>>>;
+/// What the tables of a document and its clones have read.
+#[derive(Debug, Default)]
+struct Tables {
+    /// File text by relative path.
+    texts: BTreeMap<String, Arc<str>>,
+    /// Parsed aerodynamic grids by relative path.
+    aero_grids: BTreeMap<String, Arc<AeroGrid>>,
+}
+
+/// Shared [`Tables`].
+type TableCache = Arc<Mutex<Tables>>;
 
 impl MissionDocument {
     /// The embedded Minotaur-I mission.
@@ -132,13 +142,13 @@ impl MissionDocument {
             source_name: source_name.to_string(),
             text: Some((text.to_string(), value.clone())),
             value,
-            aero_grids: match files {
+            tables: match files {
                 // The embedded tables never change: one cache for the whole process.
                 FileSource::Embedded => {
-                    static EMBEDDED: std::sync::OnceLock<GridCache> = std::sync::OnceLock::new();
-                    EMBEDDED.get_or_init(GridCache::default).clone()
+                    static EMBEDDED: std::sync::OnceLock<TableCache> = std::sync::OnceLock::new();
+                    EMBEDDED.get_or_init(TableCache::default).clone()
                 }
-                FileSource::Directory(_) | FileSource::Static(_) => GridCache::default(),
+                FileSource::Directory(_) | FileSource::Static(_) => TableCache::default(),
             },
             files,
         })
@@ -209,7 +219,7 @@ impl MissionDocument {
         key_path: &str,
         relative: &str,
     ) -> Result<Arc<AeroGrid>, MissionError> {
-        if let Some(grid) = self.lock_grids().get(relative) {
+        if let Some(grid) = self.lock_tables().aero_grids.get(relative) {
             return Ok(grid.clone());
         }
         let text = self.read_table(key_path, relative)?;
@@ -218,13 +228,15 @@ impl MissionDocument {
             key_path: key_path.to_string(),
             reason: format!("{relative}: {}", e.reason),
         })?);
-        self.lock_grids().insert(relative.to_string(), grid.clone());
+        self.lock_tables()
+            .aero_grids
+            .insert(relative.to_string(), grid.clone());
         Ok(grid)
     }
 
-    fn lock_grids(&self) -> std::sync::MutexGuard<'_, BTreeMap<String, Arc<AeroGrid>>> {
-        // A panic while holding the lock cannot leave the map inconsistent (one insert).
-        self.aero_grids.lock().unwrap_or_else(|p| p.into_inner())
+    fn lock_tables(&self) -> std::sync::MutexGuard<'_, Tables> {
+        // A panic while holding the lock cannot leave the maps inconsistent (one insert).
+        self.tables.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// Reads a table the mission names, as an error at `key_path` when it cannot.
@@ -232,12 +244,23 @@ impl MissionDocument {
         &self,
         key_path: &str,
         relative: &str,
-    ) -> Result<String, MissionError> {
-        self.files.read(relative).map_err(|reason| MissionError {
-            source_name: self.source_name.clone(),
-            key_path: key_path.to_string(),
-            reason,
-        })
+    ) -> Result<Arc<str>, MissionError> {
+        if let Some(text) = self.lock_tables().texts.get(relative) {
+            return Ok(text.clone());
+        }
+        let text: Arc<str> = self
+            .files
+            .read(relative)
+            .map_err(|reason| MissionError {
+                source_name: self.source_name.clone(),
+                key_path: key_path.to_string(),
+                reason,
+            })?
+            .into();
+        self.lock_tables()
+            .texts
+            .insert(relative.to_string(), text.clone());
+        Ok(text)
     }
 }
 
