@@ -88,3 +88,52 @@ fn val_solver_retargets_a_detuned_minotaur_upper_stage() {
         .zip(&free)
         .all(|(x, p)| (p.lower..=p.upper).contains(x)));
 }
+
+/// The committed nominal is what `lvs target` makes from the detuned start of
+/// `tests/fixtures/minotaur1_detuned_start.txt` (as `scripts/retarget_nominal.sh` runs it),
+/// byte for byte, and that run meets the targeting issue's acceptance.
+#[test]
+fn val_the_nominal_mission_is_what_targeting_makes_from_a_detuned_start() {
+    use lv_sens::problem::{Overrides, TargetingProblem};
+    let path = std::path::Path::new("missions/minotaur1_sso.toml");
+    let committed = std::fs::read_to_string(path).unwrap();
+    let sets: Vec<String> = std::fs::read_to_string("tests/fixtures/minotaur1_detuned_start.txt")
+        .unwrap()
+        .lines()
+        .filter(|l| !l.is_empty())
+        .map(String::from)
+        .collect();
+    let mut doc = MissionDocument::from_file(path).unwrap();
+    for s in &sets {
+        let (name, v) = s.split_once('=').unwrap();
+        let p = Parameter::parse(name).unwrap();
+        let now = p.nominal(&doc.value).unwrap();
+        doc.apply(&p, v.parse::<f64>().unwrap() - now).unwrap();
+    }
+    let problem = TargetingProblem::from_document(&doc, &Overrides::default(), Dof::Six).unwrap();
+    let targeted = problem.solve(&doc).unwrap();
+    // The start is far off: pitch-over end 4 s late and stage-4 ignition 6 s early.
+    let first = &targeted.solution.iterations[0];
+    assert!(first.worst_ratio > 100.0, "{:?}", first.residuals);
+    let i = targeted.insertion;
+    println!(
+        "{} flights: alt {} m, gamma {} deg, ecc {}, i {} deg",
+        targeted.solution.evaluations, i.alt_m, i.gamma_inertial_deg, i.ecc, i.inclination_deg
+    );
+    assert!(targeted.solution.evaluations < 30);
+    assert!((i.alt_m - 741_300.0).abs() <= 100.0);
+    assert!(i.gamma_inertial_deg.abs() <= 0.01);
+    assert!(i.ecc < 0.001);
+    assert!((i.inclination_deg - 98.3).abs() <= 0.01);
+    let how = format!(
+        "lvs target missions/minotaur1_sso.toml{}",
+        sets.iter()
+            .map(|s| format!(" --set {s}"))
+            .collect::<String>()
+    );
+    let text = targeted.tuned_text(&problem, &how).unwrap();
+    assert!(
+        text == committed,
+        "missions/minotaur1_sso.toml is not what targeting makes: run `bash scripts/retarget_nominal.sh`"
+    );
+}

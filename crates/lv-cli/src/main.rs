@@ -80,6 +80,31 @@ enum Command {
         #[command(flatten)]
         study: commands::study::StudyFlags,
     },
+    /// Targeting: adjust free fields within the bounds of [targeting.bounds] until the
+    /// insertion meets the goals (the mission's [targeting] when --free / --goal are not
+    /// given), and write the tuned mission with --out.
+    Target {
+        /// Mission TOML file.
+        mission: Option<PathBuf>,
+        /// Free parameters, comma-separated: names from `lvs params` or key paths, each with
+        /// bounds in [targeting.bounds].
+        #[arg(long)]
+        free: Option<String>,
+        /// Goals, comma-separated QUANTITY[=VALUE[+-TOL]]: alt_m, v_inertial_mps,
+        /// gamma_inertial_deg, inclination_deg, ecc, perigee_alt_m, apogee_alt_m (value
+        /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005).
+        #[arg(long, allow_hyphen_values = true)]
+        goal: Option<String>,
+        /// Write the tuned mission here (comments kept, tuned values marked).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Degrees of freedom of the flights: 6 or 3.
+        #[arg(long, default_value_t = 6)]
+        dof: u8,
+        /// NAME=VALUE changes applied before targeting (and kept in the tuned mission).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+    },
     /// Fly a verification suite and compare with its reference tools: `lvs verify nesc`
     /// (NASA's 6DOF check cases); writes nesc_comparison.csv.
     Verify {
@@ -164,6 +189,21 @@ fn main() -> ExitCode {
             seed,
             study,
         } => commands::mc::run(mission.as_deref(), samples, seed, &study),
+        Command::Target {
+            mission,
+            free,
+            goal,
+            out,
+            dof,
+            set,
+        } => commands::target::run(commands::target::TargetArgs {
+            mission: mission.as_deref(),
+            free: free.as_deref(),
+            goals: goal.as_deref(),
+            out: out.as_deref(),
+            dof,
+            sets: &set,
+        }),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
         Command::Verify { suite, out } => commands::verify::run(&suite, &out),
         Command::Params { mission } => commands::params::run(mission.as_deref()),

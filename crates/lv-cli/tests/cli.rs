@@ -222,7 +222,7 @@ fn run_set_changes_the_mission_and_rejects_nonsense() {
         String::from_utf8_lossy(&out.stderr)
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("stage 4: apogee -109.497 s"), "{stdout}");
+    assert!(stdout.contains("stage 4: apogee -110.063 s"), "{stdout}");
     for bad in [
         "nope=1",
         "glow",

@@ -176,6 +176,9 @@ struct Simulation<'m> {
     t_s: f64,
     x: StateVector,
     mode: GuidanceMode,
+    /// The latest steering phase that started during the pitch-over: it takes over when the
+    /// manoeuvre ends, so that a pitch-over is never cut short.
+    deferred_steering: Option<usize>,
     bottom: usize,
     active: Option<usize>,
     fairing_on: bool,
@@ -263,6 +266,7 @@ impl<'m> Simulation<'m> {
             t_s: 0.0,
             x: state.pack(),
             mode,
+            deferred_steering: None,
             bottom: 0,
             active: Some(0),
             fairing_on: mission.vehicle.fairing.is_some(),
@@ -603,29 +607,36 @@ impl<'m> Simulation<'m> {
         self.record_event(&format!("stage{}_ignition", k + 1))
     }
 
+    /// Enters steering phase `i`.
+    fn start_steering(&mut self, i: usize) -> Result<(), FlightError> {
+        let q = RigidBodyState::unpack(&self.x).q_body_from_ecef;
+        self.mode = self
+            .guidance
+            .mode_for(&self.mission.flight.steering[i].law, self.t_s, &q);
+        self.record_event(&format!("steering_phase_{}", i + 1))
+    }
+
     fn apply_scheduled(&mut self, s: Scheduled) -> Result<(), FlightError> {
-        let f = &self.mission.flight;
         match s {
             Scheduled::PitchoverStart => {
                 self.mode = GuidanceMode::Pitchover;
                 self.record_event("pitchover_start")
             }
             Scheduled::PitchoverEnd => {
-                if !matches!(
-                    self.mode,
-                    GuidanceMode::PitchProgram { .. }
-                        | GuidanceMode::LocalHorizontal { .. }
-                        | GuidanceMode::InertialHold { .. }
-                ) {
+                if self.mode == GuidanceMode::Pitchover {
                     self.mode = GuidanceMode::GravityTurn;
                 }
-                self.record_event("pitchover_end")
+                self.record_event("pitchover_end")?;
+                match self.deferred_steering.take() {
+                    Some(i) => self.start_steering(i),
+                    None => Ok(()),
+                }
             }
-            Scheduled::Steering(i) => {
-                let q = RigidBodyState::unpack(&self.x).q_body_from_ecef;
-                self.mode = self.guidance.mode_for(&f.steering[i].law, self.t_s, &q);
-                self.record_event(&format!("steering_phase_{}", i + 1))
+            Scheduled::Steering(i) if self.mode == GuidanceMode::Pitchover => {
+                self.deferred_steering = Some(i);
+                Ok(())
             }
+            Scheduled::Steering(i) => self.start_steering(i),
             Scheduled::Ignition(k) => self.ignite(k),
             Scheduled::Burnout(k) => {
                 if self.active == Some(k) {

@@ -66,7 +66,9 @@ impl Guidance {
             pitchover_end_s: f.pitchover.map_or(1.0, |p| p.end_s),
             pitchover_angle_rad: f.pitchover.map_or(0.0, |p| p.angle_rad),
             earth: mission.earth_rotation,
-            target_inclination_rad: mission.target.map(|t| t.inclination_rad),
+            target_inclination_rad: f
+                .steering_inclination_rad
+                .or(mission.target.map(|t| t.inclination_rad)),
         }
     }
 

@@ -9,16 +9,19 @@
 //!   becoming a record with its status rather than an abort;
 //! - [`record`]: one record per case, emitted in case order whatever the thread count, and
 //!   its CSV row;
-//! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences (the
-//!   engine of `lvs target`, which is still to come).
+//! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences, and
+//!   [`problem`]: a mission's targeting problem (free fields, bounds, goals on the
+//!   insertion) solved with it, one flight per evaluation (`lvs target`, `--retarget`).
 
 pub mod cases;
 pub mod executor;
 pub mod monte_carlo;
+pub mod problem;
 pub mod record;
 pub mod targeting;
 
 pub use cases::{oat_cases, Case, CaseSource};
 pub use executor::{run_case, run_cases, ExecutorError, ExecutorOptions, FlightHook, Hooks};
 pub use monte_carlo::MonteCarlo;
+pub use problem::{GoalQuantity, Overrides, TargetingProblem};
 pub use record::{CaseRecord, InsertionRecord};

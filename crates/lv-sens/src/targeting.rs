@@ -5,7 +5,9 @@
 //! counted in evaluations. Unlike quantities are made comparable by scaling: parameters by
 //! a typical size (`scale`), residuals by their tolerances, so that "converged" means
 //! every |residual| ≤ its tolerance and the least-squares cost is Σ (r/tol)². Steps are
-//! projected onto the bounds; a derivative at an upper bound is taken backwards.
+//! projected onto the bounds; a derivative at an upper bound is taken backwards. After each
+//! accepted step the Jacobian is updated by Broyden's rank-one formula rather than flown
+//! again; it is recomputed by finite differences only when a step on the updated one fails.
 //!
 //! Written here rather than taken from a crate: `argmin` has no Levenberg–Marquardt, and
 //! the `levenberg-marquardt` crate (a MINPACK port) has no bounds and no per-iteration
@@ -196,6 +198,9 @@ pub fn solve(
                 iterations,
             }
         };
+    // The Jacobian of the normalized residuals against the scaled parameters, and whether
+    // it comes from finite differences at the current point (else from Broyden updates).
+    let mut jacobian: Option<(DMatrix<f64>, bool)> = None;
     loop {
         if worst(&r) <= 1.0 {
             return Ok(Solution {
@@ -205,59 +210,63 @@ pub fn solve(
                 iterations,
             });
         }
-        if evaluations + n + 1 > options.max_evaluations {
-            return Err(stop(
-                "the evaluation budget ran out",
-                &x,
-                &r,
-                evaluations,
-                iterations,
-            ));
-        }
-        // Jacobian of the normalized residuals against the scaled parameters.
         let f = normalized(&r);
-        let mut jac = DMatrix::zeros(goals.len(), n);
-        for j in 0..n {
-            let h = options.relative_step * scale[j];
-            let backwards = x[j] + h > free[j].upper;
-            let mut xh = x.clone();
-            xh[j] += if backwards { -h } else { h };
-            let rh = evaluate(&xh, &mut evaluations)?;
-            let column = (normalized(&rh) - &f)
-                / if backwards {
-                    -options.relative_step
-                } else {
-                    options.relative_step
-                };
-            jac.set_column(j, &column);
-        }
-        let jtj = jac.transpose() * &jac;
-        let grad = jac.transpose() * &f;
-        let cost = f.norm_squared();
-        // Damped steps from this Jacobian until one lowers the cost.
-        let mut accepted = false;
-        while evaluations < options.max_evaluations {
-            let mut a = jtj.clone();
-            for i in 0..n {
-                a[(i, i)] += damping * jtj[(i, i)].max(1e-12);
+        let (mut jac, fresh) = match jacobian.take() {
+            Some(j) => j,
+            None => {
+                if evaluations + n + 1 > options.max_evaluations {
+                    return Err(stop(
+                        "the evaluation budget ran out",
+                        &x,
+                        &r,
+                        evaluations,
+                        iterations,
+                    ));
+                }
+                let mut jac = DMatrix::zeros(goals.len(), n);
+                for j in 0..n {
+                    let h = options.relative_step * scale[j];
+                    let backwards = x[j] + h > free[j].upper;
+                    let mut xh = x.clone();
+                    xh[j] += if backwards { -h } else { h };
+                    let rh = evaluate(&xh, &mut evaluations)?;
+                    let column = (normalized(&rh) - &f)
+                        / if backwards {
+                            -options.relative_step
+                        } else {
+                            options.relative_step
+                        };
+                    jac.set_column(j, &column);
+                }
+                (jac, true)
             }
-            let Some(delta) = a.lu().solve(&(-&grad)) else {
+        };
+        let cost = f.norm_squared();
+        // Damped steps from this Jacobian until one lowers the cost. A step that fails on
+        // an updated Jacobian sends the search back to finite differences first.
+        let mut accepted = false;
+        let mut refresh = false;
+        while evaluations < options.max_evaluations {
+            let Some(delta) = damped_step(&jac, &f, damping) else {
                 damping *= 10.0;
                 continue;
             };
             let trial: Vec<f64> = (0..n)
                 .map(|i| (x[i] + delta[i] * scale[i]).clamp(free[i].lower, free[i].upper))
                 .collect();
-            let step = (0..n)
-                .map(|i| ((trial[i] - x[i]) / scale[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
+            let taken = DVector::from_iterator(n, (0..n).map(|i| (trial[i] - x[i]) / scale[i]));
+            let step = taken.norm();
             if step < 1e-12 {
                 break;
             }
             let rt = evaluate(&trial, &mut evaluations)?;
-            if normalized(&rt).norm_squared() < cost {
+            let ft = normalized(&rt);
+            if ft.norm_squared() < cost {
                 damping = (damping / 3.0).max(1e-9);
+                // Broyden's update: the Jacobian that explains the step just taken.
+                let miss = &ft - &f - &jac * &taken;
+                jac += miss * taken.transpose() / (step * step);
+                jacobian = Some((jac, false));
                 x = trial;
                 r = rt;
                 iterations.push(Iteration {
@@ -271,20 +280,44 @@ pub fn solve(
                 accepted = true;
                 break;
             }
+            if !fresh {
+                refresh = true;
+                break;
+            }
             damping *= 4.0;
             if damping > 1e8 {
                 break;
             }
         }
-        if !accepted {
-            return Err(stop(
-                "no step lowers the misses further (a minimum of the least-squares cost, or a bound)",
-                &x,
-                &r,
-                evaluations,
-                iterations,
-            ));
+        if !accepted && !refresh {
+            let reason = if evaluations >= options.max_evaluations {
+                "the evaluation budget ran out"
+            } else {
+                "no step lowers the misses further (a minimum of the least-squares cost, or a bound)"
+            };
+            return Err(stop(reason, &x, &r, evaluations, iterations));
         }
+    }
+}
+
+/// The Levenberg–Marquardt step for normalized residuals `f` and Jacobian `jac` (against
+/// scaled parameters) with damping `damping`. With at least as many goals as parameters it
+/// solves (JᵀJ + λ diag JᵀJ) δ = −Jᵀf (least squares); with fewer goals it takes the
+/// smallest step that meets the linearized goals, δ = −Jᵀ (JJᵀ + λ diag JJᵀ)⁻¹ f, so the
+/// remaining freedom is spent on changing the parameters as little as possible.
+fn damped_step(jac: &DMatrix<f64>, f: &DVector<f64>, damping: f64) -> Option<DVector<f64>> {
+    let damped = |mut a: DMatrix<f64>| {
+        for i in 0..a.nrows() {
+            a[(i, i)] += damping * a[(i, i)].max(1e-12);
+        }
+        a
+    };
+    if jac.nrows() >= jac.ncols() {
+        let a = damped(jac.transpose() * jac);
+        a.lu().solve(&(-(jac.transpose() * f)))
+    } else {
+        let a = damped(jac * jac.transpose());
+        a.lu().solve(&(-f)).map(|y| jac.transpose() * y)
     }
 }
 
@@ -426,6 +459,23 @@ mod tests {
         )
         .unwrap();
         assert!((s.x[0] - 2.0).abs() < 1e-9, "{:?}", s.x);
+    }
+
+    #[test]
+    fn fewer_goals_than_parameters_take_the_smallest_change() {
+        // x + 2y = 5 from (0, 0): of the line of solutions, (1, 2) is the nearest.
+        let s = solve(
+            &[free("x", 0.0, -10.0, 10.0), free("y", 0.0, -10.0, 10.0)],
+            &[goal("g", 1e-9)],
+            SolverOptions::default(),
+            |x| Ok(vec![x[0] + 2.0 * x[1] - 5.0]),
+        )
+        .unwrap();
+        assert!(
+            (s.x[0] - 1.0).abs() < 1e-6 && (s.x[1] - 2.0).abs() < 1e-6,
+            "{:?}",
+            s.x
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@ pub mod run;
 pub mod site;
 pub mod study;
 pub mod sweep;
+pub mod target;
 pub mod verify;
 
 use lv_core::mission::{MissionDocument, DEFAULT_MISSION_NAME};

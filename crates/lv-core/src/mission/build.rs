@@ -95,6 +95,9 @@ pub struct SteeringPhase {
 pub struct FlightPlan {
     /// Launch azimuth, rad from north (0 for a flight from an initial state without one).
     pub azimuth_rad: f64,
+    /// Inclination the pitch-program and local-horizontal steering aim at, rad (`None`: the
+    /// target's; without either they hold the launch azimuth).
+    pub steering_inclination_rad: Option<f64>,
     /// Pitch-over, if any.
     pub pitchover: Option<Pitchover>,
     /// The motion at t = 0 when the flight starts in the air; `None`: on the pad.
@@ -949,8 +952,13 @@ fn build_flight(
         };
         steering.push(SteeringPhase { start_s, law });
     }
+    let steering_inclination = f
+        .steering_inclination_deg
+        .map(|i| ck.range("flight.steering_inclination_deg", i, 0.0, 180.0))
+        .transpose()?;
     Ok(FlightPlan {
         azimuth_rad: azimuth.to_radians(),
+        steering_inclination_rad: steering_inclination.map(f64::to_radians),
         pitchover,
         initial_state,
         end_time_s,

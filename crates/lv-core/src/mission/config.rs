@@ -42,6 +42,8 @@ pub struct MissionConfig {
     /// Default sensitivity ranges.
     #[serde(default)]
     pub sensitivity: SensitivityConfig,
+    /// `[targeting]`: the default problem of `lvs target` and `lvs sweep --retarget`.
+    pub targeting: Option<TargetingConfig>,
     /// `[dispersions]`: parameter name or key path → its Monte Carlo distribution.
     #[serde(default)]
     pub dispersions: BTreeMap<String, DispersionConfig>,
@@ -384,6 +386,9 @@ pub struct ControlConfig {
 pub struct FlightConfig {
     /// Launch azimuth, deg from north (needed for a launch from the pad).
     pub azimuth_deg: Option<f64>,
+    /// Inclination the upper-stage steering aims at, deg (default: the target's). A guidance
+    /// aim point, biased by `lvs target` so that the flown inclination meets the target.
+    pub steering_inclination_deg: Option<f64>,
     /// The pitch-over manoeuvre (needed for a launch from the pad).
     pub pitchover: Option<PitchoverConfig>,
     /// End the flight at this time, s (status `ended`), before any insertion.
@@ -627,6 +632,46 @@ impl Default for OutputConfig {
             interval_s: default_interval_s(),
         }
     }
+}
+
+/// `[targeting]`: which fields `lvs target` may change, within which bounds, to meet which
+/// goals on the insertion record.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetingConfig {
+    /// Default free parameters: names (`stage4_ignition`) or key paths.
+    #[serde(default)]
+    pub free: Vec<String>,
+    /// `[targeting.goals]`: insertion quantity (`alt_m`, `ecc`...) → value and tolerance.
+    #[serde(default)]
+    pub goals: BTreeMap<String, GoalConfig>,
+    /// `[targeting.bounds]`: free parameter (as written in `free` or `--free`) → bounds.
+    #[serde(default)]
+    pub bounds: BTreeMap<String, BoundsConfig>,
+    /// Most flights one targeting run may use (finite differences included).
+    pub max_flights: Option<usize>,
+}
+
+/// One goal of `[targeting.goals]`, in the quantity's unit.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalConfig {
+    /// Wanted value (default: the `[target]` value of the quantity, 0 for a flight-path angle).
+    pub value: Option<f64>,
+    /// Largest acceptable miss (default: the quantity's documented default).
+    pub tolerance: Option<f64>,
+}
+
+/// Bounds of one free parameter, in the field's own unit (`flight.ignition[2].time_s`: s).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundsConfig {
+    /// Smallest value.
+    pub lower: f64,
+    /// Largest value.
+    pub upper: f64,
+    /// Typical size of a change, for scaling (default: a tenth of the range).
+    pub scale: Option<f64>,
 }
 
 /// `[sensitivity]`: default ranges of the named parameters.

@@ -7,6 +7,7 @@
 
 mod build;
 pub mod config;
+mod write;
 
 pub use build::{
     AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, InitialState, IntegratorSettings,
@@ -90,6 +91,9 @@ pub struct MissionDocument {
     /// The original text and the value parsed from it, used for line/column in errors
     /// while `value` is still that value.
     text: Option<(String, toml::Value)>,
+    /// The text it was read from, kept through changes, for writing it back with its
+    /// comments ([`MissionDocument::to_toml_text`]).
+    source_text: Arc<str>,
     /// Tables already read (and aerodynamic grids already parsed), by relative path;
     /// shared by clones, so a sweep reads each file once however many cases it builds,
     /// and every case sees the same version of it.
@@ -141,6 +145,7 @@ impl MissionDocument {
         Ok(Self {
             source_name: source_name.to_string(),
             text: Some((text.to_string(), value.clone())),
+            source_text: text.into(),
             value,
             tables: match files {
                 // The embedded tables never change: one cache for the whole process.
@@ -210,6 +215,26 @@ impl MissionDocument {
             .map_err(|e| self.key_error(e))?;
         self.text = None;
         Ok(())
+    }
+
+    /// The document as TOML text: the text it was read from, with every value that has
+    /// changed since put in place, so that its comments and layout stay. `comments` are
+    /// written after the named values (where a value ends its line: not inside an inline
+    /// table or array); `note` lines go before the table at its key path (at the top of
+    /// the file when there is no such table), replacing earlier lines that begin with the
+    /// same first word.
+    pub fn to_toml_text(
+        &self,
+        comments: &[(KeyPath, String)],
+        note: Option<(&KeyPath, &[String])>,
+    ) -> Result<String, MissionError> {
+        write::updated_text(&self.source_text, &self.value, comments, note).map_err(
+            |(path, reason)| MissionError {
+                source_name: self.source_name.clone(),
+                key_path: path,
+                reason,
+            },
+        )
     }
 
     /// The parsed aerodynamic grid of the CSV at `relative`, from the cache when another
@@ -341,7 +366,7 @@ mod tests {
         assert!((m.vehicle.glow_kg() - glow).abs() < 1e-9);
         assert_eq!(
             m.flight.clock_ignition_s(),
-            vec![Some(0.0), Some(62.0), Some(130.0), Some(504.9935)]
+            vec![Some(0.0), Some(62.0), Some(130.0), Some(504.61666184495255)]
         );
         assert_eq!(m.sensitivity.len(), 11);
         assert!(m.estimates.len() >= 10);
@@ -375,8 +400,8 @@ mod tests {
         let e = build_with("\"minotaur1/aero_stack3.csv\"", "\"minotaur1/none.csv\"").unwrap_err();
         assert_eq!(e.key_path, "vehicle.stage[2].aero.table_csv", "{e}");
         let e = build_with(
-            "\"flight.pitchover.end_s\"",
-            "\"flight.pitchover.finish_s\"",
+            "\"flight.pitchover.end_s\" = \"not",
+            "\"flight.pitchover.finish_s\" = \"not",
         )
         .unwrap_err();
         assert!(e.key_path.starts_with("estimates."), "{e}");
@@ -399,7 +424,10 @@ mod tests {
         let isp = |m: &Mission| m.vehicle.stages[2].propulsion.solid().unwrap().isp_vac_s;
         assert!((isp(&changed) - 289.0 * 1.04).abs() < 1e-9);
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
-        assert_eq!(changed.flight.clock_ignition_s()[3], Some(504.9935 + 5.0));
+        assert_eq!(
+            changed.flight.clock_ignition_s()[3],
+            Some(504.61666184495255 + 5.0)
+        );
         // A change that breaks a rule is caught by the same checks as a file.
         doc.apply(
             &crate::params::Parameter::Named(NamedParam::PitchoverEnd),

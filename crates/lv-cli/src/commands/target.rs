@@ -1,0 +1,221 @@
+//! `lvs target`: adjust free fields of a mission within their bounds until the insertion
+//! meets the goals, and write the tuned mission.
+
+use crate::output::write_atomically;
+use crate::BadInput;
+use anyhow::Result;
+use lv_core::dynamics::Dof;
+use lv_sens::problem::{
+    insertion_values, short_number, GoalRequest, NotTargeted, Overrides, TargetingProblem,
+};
+use lv_sens::targeting::{Iteration, TargetingError};
+use std::io::{self, Write};
+use std::path::Path;
+
+/// The command line of `lvs target`.
+pub struct TargetArgs<'a> {
+    /// Mission file (the embedded one when `None`).
+    pub mission: Option<&'a Path>,
+    /// `--free`, comma-separated.
+    pub free: Option<&'a str>,
+    /// `--goal`, comma-separated.
+    pub goals: Option<&'a str>,
+    /// `--out`.
+    pub out: Option<&'a Path>,
+    /// `--dof`.
+    pub dof: u8,
+    /// `--set`.
+    pub sets: &'a [String],
+}
+
+/// The degrees of freedom of `--dof`.
+pub fn parse_dof(dof: u8) -> Result<Dof> {
+    match dof {
+        3 => Ok(Dof::Three),
+        6 => Ok(Dof::Six),
+        other => Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
+    }
+}
+
+/// `--goal alt_m=741300+-50,ecc=0,inclination_deg`: quantity, optional value, optional
+/// tolerance after `+-` (or `±`).
+pub fn parse_goals(text: &str) -> Result<Vec<GoalRequest>> {
+    text.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|item| {
+            let bad = |why: &str| BadInput(format!("--goal {item}: {why}"));
+            let (quantity, rest) = match item.split_once('=') {
+                Some((q, r)) => (q.trim(), Some(r.trim())),
+                None => (item, None),
+            };
+            let number = |s: &str| {
+                s.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(&format!("{s:?} is not a number")))
+            };
+            let (value, tolerance) = match rest {
+                None => (None, None),
+                Some(r) => match r.split_once("+-").or_else(|| r.split_once('±')) {
+                    Some((v, t)) => (Some(number(v)?), Some(number(t)?)),
+                    None => (Some(number(r)?), None),
+                },
+            };
+            Ok(GoalRequest {
+                quantity: quantity.to_string(),
+                value,
+                tolerance,
+            })
+        })
+        .collect()
+}
+
+/// Splits `--free a,b` into names.
+pub fn parse_free(text: &str) -> Vec<String> {
+    text.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect()
+}
+
+pub fn run(a: TargetArgs) -> Result<()> {
+    let dof = parse_dof(a.dof)?;
+    let mut doc = super::load_document(a.mission)?;
+    super::run::apply_sets(&mut doc, a.sets)?;
+    let overrides = Overrides {
+        free: a.free.map(parse_free),
+        goals: a.goals.map(parse_goals).transpose()?,
+    };
+    let problem = TargetingProblem::from_document(&doc, &overrides, dof)?;
+    let out = &mut io::stdout().lock();
+    print_problem(out, &problem)?;
+    match problem.solve(&doc) {
+        Ok(t) => {
+            print_iterations(out, &problem, &t.solution.iterations)?;
+            writeln!(
+                out,
+                "\ngoals met in {} flights ({})",
+                t.solution.evaluations,
+                if dof == Dof::Six { "6DOF" } else { "3DOF" }
+            )?;
+            let start = &t.solution.iterations[0].x;
+            for ((f, s), x) in problem.free.iter().zip(start).zip(&t.solution.x) {
+                writeln!(
+                    out,
+                    "  {:<44} {s:>14.6} -> {x:>14.6}  ({:+.6})",
+                    f.path.to_string(),
+                    x - s
+                )?;
+            }
+            let values = insertion_values(&t.insertion);
+            for g in &problem.goals {
+                writeln!(
+                    out,
+                    "  {:<22} {:>16.6}  goal {} ± {}",
+                    g.quantity.name(),
+                    values(g.quantity),
+                    short_number(g.value),
+                    short_number(g.tolerance)
+                )?;
+            }
+            match a.out {
+                Some(path) => {
+                    let text = t.tuned_text(&problem, &command_line(&a))?;
+                    write_atomically(path, |w| w.write_all(text.as_bytes()))?;
+                    writeln!(out, "\nwrote {}", path.display())?;
+                }
+                None => writeln!(out, "\n(give --out TUNED.toml to write the tuned mission)")?,
+            }
+            Ok(())
+        }
+        Err(NotTargeted { error, .. }) => {
+            if let TargetingError::NotMet { iterations, .. } = error.as_ref() {
+                print_iterations(out, &problem, iterations)?;
+            }
+            out.flush()?;
+            Err(anyhow::Error::new(*error).context("targeting failed"))
+        }
+    }
+}
+
+/// The invocation, for the note in the tuned file (paths as given, no absolute folders).
+fn command_line(a: &TargetArgs) -> String {
+    let mut s = String::from("lvs target");
+    if let Some(m) = a.mission {
+        s += &format!(" {}", m.display());
+    }
+    for set in a.sets {
+        s += &format!(" --set {set}");
+    }
+    if let Some(f) = a.free {
+        s += &format!(" --free {f}");
+    }
+    if let Some(g) = a.goals {
+        s += &format!(" --goal {g}");
+    }
+    if a.dof != 6 {
+        s += &format!(" --dof {}", a.dof);
+    }
+    s
+}
+
+fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()> {
+    writeln!(out, "free parameters (start, bounds, scale):")?;
+    for f in &p.free {
+        let alias = if f.name == f.path.to_string() {
+            String::new()
+        } else {
+            format!(" ({})", f.name)
+        };
+        writeln!(
+            out,
+            "  {}{alias}: {} in [{}, {}], scale {}",
+            f.path, f.start, f.lower, f.upper, f.scale
+        )?;
+    }
+    writeln!(out, "goals:")?;
+    for g in &p.goals {
+        writeln!(
+            out,
+            "  {} = {} ± {}",
+            g.quantity.name(),
+            short_number(g.value),
+            short_number(g.tolerance)
+        )?;
+    }
+    writeln!(
+        out,
+        "{}; at most {} flights",
+        p.freedom().describe(),
+        p.max_flights
+    )
+}
+
+fn print_iterations(
+    out: &mut dyn Write,
+    p: &TargetingProblem,
+    iterations: &[Iteration],
+) -> io::Result<()> {
+    write!(
+        out,
+        "\n{:>4} {:>7} {:>10} {:>9}",
+        "iter", "flights", "worst/tol", "step"
+    )?;
+    for g in &p.goals {
+        write!(out, " {:>18}", format!("d_{}", g.quantity.name()))?;
+    }
+    writeln!(out)?;
+    for (k, it) in iterations.iter().enumerate() {
+        write!(
+            out,
+            "{k:>4} {:>7} {:>10.3} {:>9.4}",
+            it.evaluations, it.worst_ratio, it.step
+        )?;
+        for r in &it.residuals {
+            write!(out, " {r:>18.6e}")?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,109 @@
+//! `lvs target`: bad problems are bad input (exit 2, with the key path), goals that cannot
+//! be met fail with the goal's name and its miss (exit 1, nothing written), and a met goal
+//! writes a tuned mission that flies what was asked.
+
+mod common;
+
+use common::{lvs_in, missions_dir, temp_dir};
+
+fn mission() -> String {
+    missions_dir()
+        .join("minotaur1_sso.toml")
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+#[test]
+fn a_free_parameter_without_bounds_or_an_unknown_goal_is_bad_input() {
+    let cwd = temp_dir("target-bad");
+    let m = mission();
+    for (args, key) in [
+        (
+            vec!["target", &m, "--free", "flight.azimuth_deg"],
+            "targeting.bounds.\"flight.azimuth_deg\"",
+        ),
+        (
+            vec!["target", &m, "--goal", "altitude=741300"],
+            "--goal: unknown quantity \"altitude\"",
+        ),
+        (vec!["target", &m, "--free", "no.such.key"], "--free"),
+        (
+            vec!["target", &m, "--goal", "alt_m=abc"],
+            "--goal alt_m=abc: \"abc\" is not a number",
+        ),
+    ] {
+        let out = lvs_in(&cwd, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(key), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn a_goal_beyond_the_bounds_fails_naming_the_goal_and_writes_nothing() {
+    let cwd = temp_dir("target-unmet");
+    let out = lvs_in(
+        &cwd,
+        &[
+            "target",
+            &mission(),
+            "--free",
+            "flight.steering_inclination_deg",
+            "--goal",
+            "inclination_deg=99.5",
+            "--out",
+            "tuned.toml",
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("targeting failed: goal inclination_deg not met: residual"),
+        "{err}"
+    );
+    // The search ends at the upper bound of the aim (98.8 deg), about 0.7 deg short.
+    assert!(err.contains("98.8"), "{err}");
+    assert!(!cwd.join("tuned.toml").exists());
+}
+
+#[test]
+fn a_met_goal_writes_a_tuned_mission_that_flies_it() {
+    let cwd = temp_dir("target-met");
+    let out = lvs_in(
+        &cwd,
+        &[
+            "target",
+            &mission(),
+            "--free",
+            "flight.steering_inclination_deg",
+            "--goal",
+            "inclination_deg=98.4+-0.001",
+            "--out",
+            "tuned.toml",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("goals met in"), "{stdout}");
+    let tuned = std::fs::read_to_string(cwd.join("tuned.toml")).unwrap();
+    assert!(tuned.contains("# lvs-target: the free values below were found by `lvs target"));
+    assert!(tuned.contains("# lvs target (from 98.30"), "{tuned}");
+    // The tuned file sits elsewhere than its tables: copy it beside them to fly it.
+    let beside = missions_dir().join(".target-test-tuned.toml");
+    std::fs::write(&beside, &tuned).unwrap();
+    let run = lvs_in(&cwd, &["run", beside.to_str().unwrap(), "--out", "run"]);
+    std::fs::remove_file(&beside).unwrap();
+    assert_eq!(run.status.code(), Some(0));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cwd.join("run/summary.json")).unwrap())
+            .unwrap();
+    let incl = summary["insertion"]["inclination_deg"].as_f64().unwrap();
+    assert!((incl - 98.4).abs() <= 0.001, "{incl}");
+}

@@ -1,0 +1,223 @@
+//! Writing a changed mission document back as TOML with its comments: each changed value is
+//! replaced in the original text's syntax tree (`toml_edit`), nothing else is touched.
+
+use crate::params::{KeyPath, KeySegment};
+use toml::Value;
+use toml_edit::{DocumentMut, Item};
+
+/// An error at a key path (text), for the caller to wrap with the file name.
+type WriteError = (String, String);
+
+/// `source` with every scalar of `value` that differs from `source`'s put in place; see
+/// [`super::MissionDocument::to_toml_text`].
+pub(super) fn updated_text(
+    source: &str,
+    value: &Value,
+    comments: &[(KeyPath, String)],
+    note: Option<(&KeyPath, &[String])>,
+) -> Result<String, WriteError> {
+    let original: Value =
+        toml::from_str(source).map_err(|e| ("<file>".to_string(), e.message().to_string()))?;
+    let mut doc: DocumentMut = source
+        .parse()
+        .map_err(|e: toml_edit::TomlError| ("<file>".to_string(), e.message().to_string()))?;
+    let mut changed = Vec::new();
+    changed_scalars(&original, value, &mut Vec::new(), &mut changed)?;
+    for (path, new) in &changed {
+        let item = item_mut(&mut doc, path)?;
+        let slot = item
+            .as_value_mut()
+            .ok_or_else(|| (path.to_string(), "not a value in the file".to_string()))?;
+        let decor = slot.decor().clone();
+        *slot = edit_value(new, path)?;
+        *slot.decor_mut() = decor;
+    }
+    for (path, comment) in comments {
+        if let Some(slot) = line_end_value(&mut doc, path)? {
+            slot.decor_mut().set_suffix(format!("  # {comment}"));
+        }
+    }
+    if let Some((table, lines)) = note {
+        let first_word = lines
+            .first()
+            .and_then(|l| l.split_whitespace().next())
+            .unwrap_or("")
+            .to_string();
+        let text: String = lines.iter().map(|l| format!("# {l}\n")).collect();
+        let keep = |prefix: &str| -> String {
+            prefix
+                .lines()
+                .filter(|l| {
+                    first_word.is_empty() || !l.trim_start().starts_with(&format!("# {first_word}"))
+                })
+                .map(|l| format!("{l}\n"))
+                .collect()
+        };
+        match item_mut(&mut doc, table).ok().and_then(Item::as_table_mut) {
+            Some(t) => {
+                let old = t.decor().prefix().and_then(|p| p.as_str()).unwrap_or("");
+                let new = format!("{}{text}", keep(old));
+                t.decor_mut().set_prefix(new);
+            }
+            None => {
+                let old = doc.decor().prefix().and_then(|p| p.as_str()).unwrap_or("");
+                let new = format!("{text}{}", keep(old));
+                doc.decor_mut().set_prefix(new);
+            }
+        }
+    }
+    Ok(doc.to_string())
+}
+
+/// Collects the scalars of `new` that differ from `old`; the two trees must have the same
+/// keys and array lengths (changes replace values, they never add or remove keys).
+fn changed_scalars(
+    old: &Value,
+    new: &Value,
+    at: &mut Vec<KeySegment>,
+    out: &mut Vec<(KeyPath, Value)>,
+) -> Result<(), WriteError> {
+    let here = |at: &Vec<KeySegment>| KeyPath(at.clone()).to_string();
+    match (old, new) {
+        (Value::Table(a), Value::Table(b)) => {
+            if a.len() != b.len() || a.keys().any(|k| !b.contains_key(k)) {
+                return Err((here(at), "keys were added or removed".into()));
+            }
+            for (k, va) in a {
+                at.push(KeySegment::Key(k.clone()));
+                changed_scalars(va, &b[k], at, out)?;
+                at.pop();
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            if a.len() != b.len() {
+                return Err((here(at), "the array's length changed".into()));
+            }
+            for (i, (va, vb)) in a.iter().zip(b).enumerate() {
+                at.push(KeySegment::Index(i));
+                changed_scalars(va, vb, at, out)?;
+                at.pop();
+            }
+        }
+        (a, b) if a == b => {}
+        (Value::Table(_) | Value::Array(_), _) | (_, Value::Table(_) | Value::Array(_)) => {
+            return Err((here(at), "a table or array was replaced by a value".into()))
+        }
+        (_, b) => out.push((KeyPath(at.clone()), b.clone())),
+    }
+    Ok(())
+}
+
+/// The item at `path` in the syntax tree.
+fn item_mut<'a>(doc: &'a mut DocumentMut, path: &KeyPath) -> Result<&'a mut Item, WriteError> {
+    let mut item = doc.as_item_mut();
+    for s in &path.0 {
+        let next = match s {
+            KeySegment::Key(k) => item.get_mut(k.as_str()),
+            KeySegment::Index(i) => item.get_mut(*i),
+        };
+        item = next.ok_or_else(|| (path.to_string(), "no such key in the file".to_string()))?;
+    }
+    Ok(item)
+}
+
+/// The value at `path` when it is a key/value line of a table (so a trailing comment fits).
+fn line_end_value<'a>(
+    doc: &'a mut DocumentMut,
+    path: &KeyPath,
+) -> Result<Option<&'a mut toml_edit::Value>, WriteError> {
+    let Some((KeySegment::Key(last), parent)) = path.0.split_last() else {
+        return Ok(None);
+    };
+    let parent = item_mut(doc, &KeyPath(parent.to_vec()))?;
+    Ok(parent
+        .as_table_mut()
+        .and_then(|t| t.get_mut(last))
+        .and_then(Item::as_value_mut))
+}
+
+/// A scalar as a `toml_edit` value.
+fn edit_value(v: &Value, path: &KeyPath) -> Result<toml_edit::Value, WriteError> {
+    Ok(match v {
+        Value::Float(f) => toml_edit::Value::from(*f),
+        Value::Integer(i) => toml_edit::Value::from(*i),
+        Value::String(s) => toml_edit::Value::from(s.as_str()),
+        Value::Boolean(b) => toml_edit::Value::from(*b),
+        Value::Datetime(d) => toml_edit::Value::from(
+            d.to_string()
+                .parse::<toml_edit::Datetime>()
+                .map_err(|e| (path.to_string(), e.to_string()))?,
+        ),
+        Value::Array(_) | Value::Table(_) => return Err((path.to_string(), "not a scalar".into())),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = "# top\nname = \"x\"\n\n[flight]\n# azimuth\nazimuth_deg = 193.0   # old comment\nlaw = { type = \"p\", pitch_deg = [1.0, 2.0] }\n\n[[stage]]\nisp = 262 # s\n";
+
+    fn changed(edit: impl Fn(&mut Value)) -> Value {
+        let mut v: Value = toml::from_str(TEXT).unwrap();
+        edit(&mut v);
+        v
+    }
+
+    #[test]
+    fn unchanged_documents_are_written_back_byte_for_byte() {
+        let v: Value = toml::from_str(TEXT).unwrap();
+        assert_eq!(updated_text(TEXT, &v, &[], None).unwrap(), TEXT);
+    }
+
+    #[test]
+    fn changed_values_are_replaced_in_place_with_their_comments_kept() {
+        let v = changed(|v| {
+            v["flight"]["azimuth_deg"] = Value::Float(190.125);
+            v["flight"]["law"]["pitch_deg"][1] = Value::Float(-7.5);
+            v["stage"][0]["isp"] = Value::Float(250.5);
+        });
+        let out = updated_text(TEXT, &v, &[], None).unwrap();
+        assert_eq!(
+            out,
+            TEXT.replace("193.0", "190.125")
+                .replace("2.0]", "-7.5]")
+                .replace("262", "250.5")
+        );
+        // What is written reads back as the changed document.
+        assert_eq!(toml::from_str::<Value>(&out).unwrap(), v);
+    }
+
+    #[test]
+    fn comments_and_a_note_are_added_where_they_fit() {
+        let v = changed(|v| v["flight"]["azimuth_deg"] = Value::Float(190.0));
+        let az = KeyPath::parse("flight.azimuth_deg").unwrap();
+        let inline = KeyPath::parse("flight.law.pitch_deg[0]").unwrap();
+        let flight = KeyPath::parse("flight").unwrap();
+        let lines = ["lvs target: tuned".to_string()];
+        let comments = [(az, "tuned".to_string()), (inline, "not here".to_string())];
+        let out = updated_text(TEXT, &v, &comments, Some((&flight, &lines))).unwrap();
+        assert!(out.contains("azimuth_deg = 190.0  # tuned\n"), "{out}");
+        assert!(!out.contains("not here"));
+        assert!(
+            out.contains("\n# lvs target: tuned\n[flight]\n# azimuth\n"),
+            "{out}"
+        );
+        // Writing again replaces the note rather than adding a second one.
+        let again = updated_text(&out, &v, &[], Some((&flight, &lines))).unwrap();
+        assert_eq!(again.matches("lvs target").count(), 1, "{again}");
+    }
+
+    #[test]
+    fn added_keys_are_refused_with_their_path() {
+        let v = changed(|v| {
+            v["flight"]
+                .as_table_mut()
+                .unwrap()
+                .insert("extra".into(), Value::Float(1.0));
+        });
+        let (path, reason) = updated_text(TEXT, &v, &[], None).unwrap_err();
+        assert_eq!(path, "flight");
+        assert!(reason.contains("added"), "{reason}");
+    }
+}
