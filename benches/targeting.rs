@@ -5,17 +5,16 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use lv_core::dynamics::Dof;
 use lv_core::mission::MissionDocument;
-use lv_core::params::Parameter;
+use lv_core::params::KeyPath;
 use lv_sens::problem::{Overrides, TargetingProblem};
 
 fn detuned() -> MissionDocument {
     let mut doc = MissionDocument::default_mission().unwrap();
     let sets = include_str!("../tests/fixtures/minotaur1_detuned_start.txt");
     for line in sets.lines().filter(|l| !l.is_empty()) {
-        let (name, v) = line.split_once('=').unwrap();
-        let p = Parameter::parse(name).unwrap();
-        let now = p.nominal(&doc.value).unwrap();
-        doc.apply(&p, v.parse::<f64>().unwrap() - now).unwrap();
+        let (path, v) = line.split_once('=').unwrap();
+        doc.set_value(&KeyPath::parse(path).unwrap(), v.parse().unwrap())
+            .unwrap();
     }
     doc
 }

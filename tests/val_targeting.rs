@@ -5,7 +5,7 @@
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::mission::MissionDocument;
-use lv_core::params::{KeyPath, Parameter};
+use lv_core::params::KeyPath;
 use lv_sens::targeting::{solve, FreeParameter, Goal, SolverOptions};
 
 const IGNITION: &str = "flight.ignition[2].time_s";
@@ -53,10 +53,8 @@ fn val_solver_retargets_a_detuned_minotaur_upper_stage() {
     let solution = solve(&free, &goals, SolverOptions::default(), |x| {
         let mut doc = nominal.clone();
         for (path, v) in [IGNITION, OFFSET].iter().zip(x) {
-            // A key path's change from the document's value.
-            let p = Parameter::parse(path).unwrap();
-            let now = value(&doc, path);
-            doc.apply(&p, v - now).map_err(|e| e.to_string())?;
+            doc.set_value(&KeyPath::parse(path).unwrap(), *v)
+                .map_err(|e| e.to_string())?;
         }
         let m = doc.build().map_err(|e| e.to_string())?;
         let f = fly(&m, FlightOptions { dof: Dof::Six });
@@ -105,10 +103,9 @@ fn val_the_nominal_mission_is_what_targeting_makes_from_a_detuned_start() {
         .collect();
     let mut doc = MissionDocument::from_file(path).unwrap();
     for s in &sets {
-        let (name, v) = s.split_once('=').unwrap();
-        let p = Parameter::parse(name).unwrap();
-        let now = p.nominal(&doc.value).unwrap();
-        doc.apply(&p, v.parse::<f64>().unwrap() - now).unwrap();
+        let (path, v) = s.split_once('=').unwrap();
+        doc.set_value(&KeyPath::parse(path).unwrap(), v.parse().unwrap())
+            .unwrap();
     }
     let problem = TargetingProblem::from_document(&doc, &Overrides::default(), Dof::Six).unwrap();
     let targeted = problem.solve(&doc).unwrap();

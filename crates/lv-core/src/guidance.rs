@@ -45,8 +45,8 @@ pub struct Guidance {
     pitchover_end_s: f64,
     pitchover_angle_rad: f64,
     earth: EarthRotation,
-    /// Target inclination, rad (None: hold the launch azimuth).
-    target_inclination_rad: Option<f64>,
+    /// Inclination the in-plane steering aims at, rad (None: hold the launch azimuth).
+    aim_inclination_rad: Option<f64>,
 }
 
 /// Time constant with which inclination steering turns the inertial velocity onto the
@@ -66,7 +66,7 @@ impl Guidance {
             pitchover_end_s: f.pitchover.map_or(1.0, |p| p.end_s),
             pitchover_angle_rad: f.pitchover.map_or(0.0, |p| p.angle_rad),
             earth: mission.earth_rotation,
-            target_inclination_rad: f
+            aim_inclination_rad: f
                 .steering_inclination_rad
                 .or(mission.target.map(|t| t.inclination_rad)),
         }
@@ -172,7 +172,7 @@ impl Guidance {
         c_ned_ecef: &crate::frames::Matrix3,
         ned: &dyn Fn(f64, f64) -> Quaternion,
     ) -> Quaternion {
-        let Some(inclination) = self.target_inclination_rad else {
+        let Some(inclination) = self.aim_inclination_rad else {
             return ned(self.azimuth_rad, pitch_rad);
         };
         let _ = t_s;

@@ -336,6 +336,20 @@ impl fmt::Display for KeyPath {
     }
 }
 
+/// `table.key` for a message, the key quoted when it is not a bare TOML key:
+/// `dispersions.stage1_isp`, `targeting.bounds."flight.pitchover.end_s"`.
+pub fn key_in_table(table: &str, key: &str) -> String {
+    let bare = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare {
+        format!("{table}.{key}")
+    } else {
+        format!("{table}.{key:?}")
+    }
+}
+
 /// A parameter that cannot be resolved or applied.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{parameter}: {reason}")]

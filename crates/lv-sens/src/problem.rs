@@ -12,9 +12,8 @@ use crate::targeting::{solve, FreeParameter, Goal, Solution, SolverOptions, Targ
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions, Insertion};
 use lv_core::mission::{MissionDocument, Target};
-use lv_core::params::{KeyPath, Parameter};
+use lv_core::params::{key_in_table, KeyPath, Parameter};
 use lv_core::MissionError;
-use std::cell::RefCell;
 
 /// Flights one targeting run may use when the mission does not say.
 pub const DEFAULT_MAX_FLIGHTS: usize = 40;
@@ -278,14 +277,13 @@ impl TargetingProblem {
             let path = Parameter::parse(name)
                 .and_then(|p| p.key_path(&doc.value))
                 .map_err(|e| err(free_key, e.to_string()))?;
-            let start = path
-                .get(&doc.value)
-                .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-                .ok_or_else(|| err(free_key, format!("{name}: no numeric value at {path}")))?;
+            let start = Parameter::Path(path.clone())
+                .nominal(&doc.value)
+                .map_err(|e| err(free_key, format!("{name}: {e}")))?;
             if free.iter().any(|f| f.path == path) {
                 return Err(err(free_key, format!("{name}: {path} is free twice")));
             }
-            let key = format!("targeting.bounds.{}", quoted_key(name));
+            let key = key_in_table("targeting.bounds", name);
             let b = section
                 .bounds
                 .get(name)
@@ -296,7 +294,7 @@ impl TargetingProblem {
                         format!(
                             "free parameter {name} has no bounds: add `{} = {{ lower = ..., \
                              upper = ... }}` under [targeting.bounds] (in the unit of {path})",
-                            quoted_key(name)
+                            &key["targeting.bounds.".len()..]
                         ),
                     )
                 })?;
@@ -346,12 +344,8 @@ impl TargetingProblem {
                 None,
             ),
         };
-        let goal_key = |q: &str| {
-            goal_key.map_or_else(
-                || format!("targeting.goals.{}", quoted_key(q)),
-                String::from,
-            )
-        };
+        let goal_key =
+            |q: &str| goal_key.map_or_else(|| key_in_table("targeting.goals", q), String::from);
         if requests.is_empty() {
             return Err(err(
                 if overrides.goals.is_some() {
@@ -430,9 +424,7 @@ impl TargetingProblem {
     pub fn with_values(&self, doc: &MissionDocument, x: &[f64]) -> Result<MissionDocument, String> {
         let mut d = doc.clone();
         for (f, v) in self.free.iter().zip(x) {
-            let p = Parameter::Path(f.path.clone());
-            let now = p.nominal(&d.value).map_err(|e| e.to_string())?;
-            d.apply(&p, v - now).map_err(|e| e.to_string())?;
+            d.set_value(&f.path, *v).map_err(|e| e.to_string())?;
         }
         Ok(d)
     }
@@ -440,29 +432,23 @@ impl TargetingProblem {
     /// Re-targets `doc`, starting from its own values of the free parameters (clamped to
     /// their bounds). Each evaluation is one flight.
     pub fn solve(&self, doc: &MissionDocument) -> Result<Targeted, NotTargeted> {
-        let evaluations = RefCell::new(Vec::new());
-        let start: Vec<f64> = self
-            .free
-            .iter()
-            .map(|f| {
-                f.path
-                    .get(&doc.value)
-                    .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-                    .unwrap_or(f.start)
-            })
-            .collect();
-        let free: Vec<FreeParameter> = self
-            .free
-            .iter()
-            .zip(&start)
-            .map(|(f, &s)| FreeParameter {
+        let mut evaluations = Vec::new();
+        let mut free = Vec::with_capacity(self.free.len());
+        for f in &self.free {
+            let start = Parameter::Path(f.path.clone())
+                .nominal(&doc.value)
+                .map_err(|e| NotTargeted {
+                    error: Box::new(TargetingError::Setup(e.to_string())),
+                    evaluations: Vec::new(),
+                })?;
+            free.push(FreeParameter {
                 name: f.name.clone(),
-                start: s,
+                start,
                 lower: f.lower,
                 upper: f.upper,
                 scale: f.scale,
-            })
-            .collect();
+            });
+        }
         let goals: Vec<Goal> = self
             .goals
             .iter()
@@ -479,7 +465,7 @@ impl TargetingProblem {
             let d = self.with_values(doc, x)?;
             let m = d.build().map_err(|e| e.to_string())?;
             let f = fly(&m, FlightOptions { dof: self.dof });
-            evaluations.borrow_mut().push(Evaluation {
+            evaluations.push(Evaluation {
                 x: x.to_vec(),
                 insertion: InsertionRecord::from_flight(&f),
             });
@@ -495,7 +481,6 @@ impl TargetingProblem {
                 .map(|g| g.quantity.measure(i) - g.value)
                 .collect())
         });
-        let evaluations = evaluations.into_inner();
         match result {
             Ok(solution) => {
                 let insertion = evaluations
@@ -519,18 +504,6 @@ impl TargetingProblem {
                 evaluations,
             }),
         }
-    }
-}
-
-/// A TOML key, quoted when it is not a bare key.
-fn quoted_key(k: &str) -> String {
-    if !k.is_empty()
-        && k.chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-    {
-        k.to_string()
-    } else {
-        format!("{k:?}")
     }
 }
 

@@ -249,6 +249,9 @@ pub fn solve(
         while evaluations < options.max_evaluations {
             let Some(delta) = damped_step(&jac, &f, damping) else {
                 damping *= 10.0;
+                if damping > 1e8 {
+                    break;
+                }
                 continue;
             };
             let trial: Vec<f64> = (0..n)

@@ -30,16 +30,12 @@ pub fn apply_sets(doc: &mut lv_core::mission::MissionDocument, sets: &[String]) 
                 return Err(BadInput(format!("--set {s}: {value:?} is not a number")).into())
             }
         };
-        let delta = match &param {
-            Parameter::Named(_) => value,
-            Parameter::Path(_) => {
-                value
-                    - param
-                        .nominal(&doc.value)
-                        .map_err(|e| BadInput(format!("--set {s}: {e}")))?
+        match &param {
+            Parameter::Named(_) => {
+                doc.apply(&param, value)?;
             }
-        };
-        doc.apply(&param, delta)?;
+            Parameter::Path(path) => doc.set_value(path, value)?,
+        }
     }
     Ok(())
 }

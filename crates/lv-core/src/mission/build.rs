@@ -1058,11 +1058,7 @@ fn build_dispersions(
 ) -> Result<Vec<Dispersion>, MissionError> {
     let mut out = Vec::new();
     for (name, d) in dispersions {
-        let key = if name.contains(['.', '[']) {
-            format!("dispersions.{name:?}")
-        } else {
-            format!("dispersions.{name}")
-        };
+        let key = crate::params::key_in_table("dispersions", name);
         let param = Parameter::parse(name).map_err(|e| ck.err(&key, e.to_string()))?;
         param
             .nominal(&doc.value)

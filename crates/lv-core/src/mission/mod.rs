@@ -88,12 +88,10 @@ pub struct MissionDocument {
     /// The document. It may be changed directly; [`MissionDocument::build`] always builds
     /// what it holds.
     pub value: toml::Value,
-    /// The original text and the value parsed from it, used for line/column in errors
-    /// while `value` is still that value.
-    text: Option<(String, toml::Value)>,
-    /// The text it was read from, kept through changes, for writing it back with its
-    /// comments ([`MissionDocument::to_toml_text`]).
-    source_text: Arc<str>,
+    /// The text it was read from and the value parsed from it, shared by clones: for
+    /// line/column in errors while `value` is still that value, and for writing the
+    /// document back with its comments ([`MissionDocument::to_toml_text`]).
+    source: Arc<Source>,
     /// Tables already read (and aerodynamic grids already parsed), by relative path;
     /// shared by clones, so a sweep reads each file once however many cases it builds,
     /// and every case sees the same version of it.
@@ -107,6 +105,13 @@ struct Tables {
     texts: BTreeMap<String, Arc<str>>,
     /// Parsed aerodynamic grids by relative path.
     aero_grids: BTreeMap<String, Arc<AeroGrid>>,
+}
+
+/// The text a document was read from, and the value parsed from it.
+#[derive(Debug)]
+struct Source {
+    text: String,
+    parsed: toml::Value,
 }
 
 /// Shared [`Tables`].
@@ -144,8 +149,10 @@ impl MissionDocument {
             toml::from_str(text).map_err(|e| toml_error(source_name, text, "<file>".into(), &e))?;
         Ok(Self {
             source_name: source_name.to_string(),
-            text: Some((text.to_string(), value.clone())),
-            source_text: text.into(),
+            source: Arc::new(Source {
+                text: text.to_string(),
+                parsed: value.clone(),
+            }),
             value,
             tables: match files {
                 // The embedded tables never change: one cache for the whole process.
@@ -168,19 +175,19 @@ impl MissionDocument {
                 path
             }
         };
-        match &self.text {
-            // From the text only while the value is the one parsed from it.
-            Some((text, parsed)) if *parsed == self.value => {
-                serde_path_to_error::deserialize(toml::Deserializer::new(text)).map_err(|e| {
-                    let path = at(e.path().to_string());
-                    toml_error(&self.source_name, text, path, e.inner())
-                })
-            }
-            _ => serde_path_to_error::deserialize(self.value.clone()).map_err(|e| MissionError {
+        let text = &self.source.text;
+        // From the text only while the value is the one parsed from it.
+        if self.source.parsed == self.value {
+            serde_path_to_error::deserialize(toml::Deserializer::new(text)).map_err(|e| {
+                let path = at(e.path().to_string());
+                toml_error(&self.source_name, text, path, e.inner())
+            })
+        } else {
+            serde_path_to_error::deserialize(self.value.clone()).map_err(|e| MissionError {
                 source_name: self.source_name.clone(),
                 key_path: at(e.path().to_string()),
                 reason: e.inner().message().trim().replace('\n', "; "),
-            }),
+            })
         }
     }
 
@@ -192,11 +199,16 @@ impl MissionDocument {
     /// Applies a parameter change (from nominal, in the parameter's unit) and returns the
     /// field's new value. The document must be built again to use it.
     pub fn apply(&mut self, parameter: &Parameter, delta: f64) -> Result<f64, MissionError> {
-        let value = parameter
+        parameter
             .apply(&mut self.value, delta)
-            .map_err(|e| self.key_error(e))?;
-        self.text = None;
-        Ok(value)
+            .map_err(|e| self.key_error(e))
+    }
+
+    /// Sets the existing numeric field at `path` to `value` (in the field's unit). The
+    /// document must be built again to use it.
+    pub fn set_value(&mut self, path: &KeyPath, value: f64) -> Result<(), MissionError> {
+        path.set(&mut self.value, value)
+            .map_err(|e| self.key_error(e))
     }
 
     /// A parameter error as an error of this document.
@@ -212,9 +224,7 @@ impl MissionDocument {
     /// document must be built again to use it, which validates the new text.
     pub fn set_text(&mut self, path: &KeyPath, text: &str) -> Result<(), MissionError> {
         path.set_text(&mut self.value, text)
-            .map_err(|e| self.key_error(e))?;
-        self.text = None;
-        Ok(())
+            .map_err(|e| self.key_error(e))
     }
 
     /// The document as TOML text: the text it was read from, with every value that has
@@ -228,13 +238,14 @@ impl MissionDocument {
         comments: &[(KeyPath, String)],
         note: Option<(&KeyPath, &[String])>,
     ) -> Result<String, MissionError> {
-        write::updated_text(&self.source_text, &self.value, comments, note).map_err(
-            |(path, reason)| MissionError {
+        let Source { text, parsed } = self.source.as_ref();
+        write::updated_text(text, parsed, &self.value, comments, note).map_err(|(path, reason)| {
+            MissionError {
                 source_name: self.source_name.clone(),
                 key_path: path,
                 reason,
-            },
-        )
+            }
+        })
     }
 
     /// The parsed aerodynamic grid of the CSV at `relative`, from the cache when another

@@ -8,21 +8,21 @@ use toml_edit::{DocumentMut, Item};
 /// An error at a key path (text), for the caller to wrap with the file name.
 type WriteError = (String, String);
 
-/// `source` with every scalar of `value` that differs from `source`'s put in place; see
+/// `source` (which parses to `original`) with every scalar of `value` that differs from
+/// `original` put in place; see
 /// [`super::MissionDocument::to_toml_text`].
 pub(super) fn updated_text(
     source: &str,
+    original: &Value,
     value: &Value,
     comments: &[(KeyPath, String)],
     note: Option<(&KeyPath, &[String])>,
 ) -> Result<String, WriteError> {
-    let original: Value =
-        toml::from_str(source).map_err(|e| ("<file>".to_string(), e.message().to_string()))?;
     let mut doc: DocumentMut = source
         .parse()
         .map_err(|e: toml_edit::TomlError| ("<file>".to_string(), e.message().to_string()))?;
     let mut changed = Vec::new();
-    changed_scalars(&original, value, &mut Vec::new(), &mut changed)?;
+    changed_scalars(original, value, &mut Vec::new(), &mut changed)?;
     for (path, new) in &changed {
         let item = item_mut(&mut doc, path)?;
         let slot = item
@@ -158,16 +158,22 @@ mod tests {
 
     const TEXT: &str = "# top\nname = \"x\"\n\n[flight]\n# azimuth\nazimuth_deg = 193.0   # old comment\nlaw = { type = \"p\", pitch_deg = [1.0, 2.0] }\n\n[[stage]]\nisp = 262 # s\n";
 
+    fn base() -> Value {
+        toml::from_str(TEXT).unwrap()
+    }
+
     fn changed(edit: impl Fn(&mut Value)) -> Value {
-        let mut v: Value = toml::from_str(TEXT).unwrap();
+        let mut v = base();
         edit(&mut v);
         v
     }
 
     #[test]
     fn unchanged_documents_are_written_back_byte_for_byte() {
-        let v: Value = toml::from_str(TEXT).unwrap();
-        assert_eq!(updated_text(TEXT, &v, &[], None).unwrap(), TEXT);
+        assert_eq!(
+            updated_text(TEXT, &base(), &base(), &[], None).unwrap(),
+            TEXT
+        );
     }
 
     #[test]
@@ -177,7 +183,7 @@ mod tests {
             v["flight"]["law"]["pitch_deg"][1] = Value::Float(-7.5);
             v["stage"][0]["isp"] = Value::Float(250.5);
         });
-        let out = updated_text(TEXT, &v, &[], None).unwrap();
+        let out = updated_text(TEXT, &base(), &v, &[], None).unwrap();
         assert_eq!(
             out,
             TEXT.replace("193.0", "190.125")
@@ -196,7 +202,7 @@ mod tests {
         let flight = KeyPath::parse("flight").unwrap();
         let lines = ["lvs target: tuned".to_string()];
         let comments = [(az, "tuned".to_string()), (inline, "not here".to_string())];
-        let out = updated_text(TEXT, &v, &comments, Some((&flight, &lines))).unwrap();
+        let out = updated_text(TEXT, &base(), &v, &comments, Some((&flight, &lines))).unwrap();
         assert!(out.contains("azimuth_deg = 190.0  # tuned\n"), "{out}");
         assert!(!out.contains("not here"));
         assert!(
@@ -204,7 +210,14 @@ mod tests {
             "{out}"
         );
         // Writing again replaces the note rather than adding a second one.
-        let again = updated_text(&out, &v, &[], Some((&flight, &lines))).unwrap();
+        let again = updated_text(
+            &out,
+            &toml::from_str(&out).unwrap(),
+            &v,
+            &[],
+            Some((&flight, &lines)),
+        )
+        .unwrap();
         assert_eq!(again.matches("lvs target").count(), 1, "{again}");
     }
 
@@ -216,7 +229,7 @@ mod tests {
                 .unwrap()
                 .insert("extra".into(), Value::Float(1.0));
         });
-        let (path, reason) = updated_text(TEXT, &v, &[], None).unwrap_err();
+        let (path, reason) = updated_text(TEXT, &base(), &v, &[], None).unwrap_err();
         assert_eq!(path, "flight");
         assert!(reason.contains("added"), "{reason}");
     }
