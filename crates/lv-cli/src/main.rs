@@ -63,6 +63,17 @@ enum Command {
         /// Explicit changes, comma-separated.
         #[arg(long, allow_hyphen_values = true)]
         values: Option<String>,
+        /// Re-target each case with the mission's [targeting] problem (or --free / --goal)
+        /// after flying it as given: sweep.csv gets the re-targeting's status, flights, the
+        /// free parameters' changes from nominal and the re-targeted insertion.
+        #[arg(long)]
+        retarget: bool,
+        /// With --retarget: free parameters in place of [targeting]'s (as in `lvs target`).
+        #[arg(long, requires = "retarget")]
+        free: Option<String>,
+        /// With --retarget: goals in place of [targeting]'s (as in `lvs target`).
+        #[arg(long, allow_hyphen_values = true, requires = "retarget")]
+        goal: Option<String>,
         #[command(flatten)]
         study: commands::study::StudyFlags,
     },
@@ -172,6 +183,9 @@ fn main() -> ExitCode {
             to,
             steps,
             values,
+            retarget,
+            free,
+            goal,
             study,
         } => commands::sweep::run(commands::sweep::SweepArgs {
             mission: mission.as_deref(),
@@ -181,6 +195,10 @@ fn main() -> ExitCode {
             to,
             steps,
             values: values.as_deref(),
+            retarget: retarget.then_some(commands::sweep::RetargetArgs {
+                free: free.as_deref(),
+                goals: goal.as_deref(),
+            }),
             study: &study,
         }),
         Command::Mc {

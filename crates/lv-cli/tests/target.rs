@@ -4,15 +4,7 @@
 
 mod common;
 
-use common::{lvs_in, missions_dir, temp_dir};
-
-fn mission() -> String {
-    missions_dir()
-        .join("minotaur1_sso.toml")
-        .to_str()
-        .unwrap()
-        .to_string()
-}
+use common::{lvs_in, minotaur_mission as mission, missions_dir, temp_dir};
 
 #[test]
 fn a_free_parameter_without_bounds_or_an_unknown_goal_is_bad_input() {
@@ -106,4 +98,28 @@ fn a_met_goal_writes_a_tuned_mission_that_flies_it() {
             .unwrap();
     let incl = summary["insertion"]["inclination_deg"].as_f64().unwrap();
     assert!((incl - 98.4).abs() <= 0.001, "{incl}");
+}
+
+#[test]
+fn a_misspelt_bounds_key_is_bad_input_for_check_target_and_retarget() {
+    let cwd = temp_dir("target-bounds-typo");
+    let text = common::default_text().replace(
+        "\"vehicle.payload.mass_kg\" = { lower",
+        "\"vehicle.paylod.mass_kg\" = { lower",
+    );
+    std::fs::write(cwd.join("typo.toml"), text).unwrap();
+    for args in [
+        vec!["check", "typo.toml"],
+        vec!["target", "typo.toml"],
+        vec!["sweep", "typo.toml", "--param", "stage1_isp", "--retarget"],
+    ] {
+        let out = lvs_in(&cwd, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("typo.toml: targeting.bounds.\"vehicle.paylod.mass_kg\""),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!cwd.join("lvs-output").exists());
 }

@@ -64,40 +64,85 @@ pub enum ExecutorError {
     },
 }
 
-/// Runs one case: apply its changes to a copy of the document, build, fly.
-pub fn run_case(doc: &MissionDocument, case: &Case, dof: Dof) -> CaseRecord {
-    fly_case(doc, case, dof).0
+/// What a study does with each case: fly it open loop ([`OpenLoop`]) or, say, re-target
+/// it as well ([`crate::retarget::Retarget`]). Runs on the worker threads.
+pub trait CaseRunner: Sync {
+    /// The result of one case; its [`CaseRecord`] is the case flown as given.
+    type Record: AsRef<CaseRecord> + Send;
+
+    /// Runs `case` on `doc`, returning its record and, when there was one, the flight of
+    /// the case as given (for [`Hooks::on_flight`]).
+    fn run(&self, doc: &MissionDocument, case: &Case, dof: Dof) -> (Self::Record, Option<Flight>);
 }
 
-/// Runs one case, returning the flight too when there was one.
-fn fly_case(doc: &MissionDocument, case: &Case, dof: Dof) -> (CaseRecord, Option<Flight>) {
+/// Each case flown once, as given.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OpenLoop;
+
+impl CaseRunner for OpenLoop {
+    type Record = CaseRecord;
+
+    fn run(&self, doc: &MissionDocument, case: &Case, dof: Dof) -> (CaseRecord, Option<Flight>) {
+        match case_document(doc, case) {
+            Ok((d, values)) => fly_document(&d, case, values, dof),
+            Err(record) => (*record, None),
+        }
+    }
+}
+
+/// Runs one case: apply its changes to a copy of the document, build, fly.
+pub fn run_case(doc: &MissionDocument, case: &Case, dof: Dof) -> CaseRecord {
+    OpenLoop.run(doc, case, dof).0
+}
+
+/// The case's document (a copy of `doc` with its changes) and the changed fields' values,
+/// or the `invalid` record of a change that cannot be applied.
+pub fn case_document(
+    doc: &MissionDocument,
+    case: &Case,
+) -> Result<(MissionDocument, Vec<f64>), Box<CaseRecord>> {
     let mut d = doc.clone();
-    let deltas: Vec<f64> = case.changes.iter().map(|c| c.1).collect();
     let mut values = Vec::with_capacity(case.changes.len());
     for (p, delta) in &case.changes {
         match d.apply(p, *delta) {
             Ok(v) => values.push(v),
-            Err(e) => return (invalid(case, deltas, e.to_string()), None),
+            Err(e) => return Err(Box::new(invalid(case, e.to_string()))),
         }
     }
+    Ok((d, values))
+}
+
+/// Builds and flies a case's document.
+fn fly_document(
+    d: &MissionDocument,
+    case: &Case,
+    values: Vec<f64>,
+    dof: Dof,
+) -> (CaseRecord, Option<Flight>) {
     match d.build() {
         Ok(m) => {
             let f = fly(&m, FlightOptions { dof });
-            let record = CaseRecord::from_flight(
-                case.index,
-                case.label.clone(),
-                deltas,
-                values,
-                &f,
-                m.target,
-            );
+            let record = case_record(case, values, &f, m.target);
             (record, Some(f))
         }
-        Err(e) => (invalid(case, deltas, e.to_string()), None),
+        Err(e) => (invalid(case, e.to_string()), None),
     }
 }
 
-fn invalid(case: &Case, deltas: Vec<f64>, reason: String) -> CaseRecord {
+/// The record of a case flown with `values` in its changed fields.
+pub fn case_record(
+    case: &Case,
+    values: Vec<f64>,
+    f: &Flight,
+    target: Option<lv_core::mission::Target>,
+) -> CaseRecord {
+    let deltas = case.changes.iter().map(|c| c.1).collect();
+    CaseRecord::from_flight(case.index, case.label.clone(), deltas, values, f, target)
+}
+
+/// The record of a case that could not be built: its status is `invalid`.
+pub fn invalid(case: &Case, reason: String) -> CaseRecord {
+    let deltas: Vec<f64> = case.changes.iter().map(|c| c.1).collect();
     CaseRecord {
         index: case.index,
         label: case.label.clone(),
@@ -122,7 +167,21 @@ pub fn run_cases<S: CaseSource + ?Sized>(
     first: usize,
     options: ExecutorOptions,
     hooks: Hooks,
-    mut sink: impl FnMut(&CaseRecord) -> io::Result<()>,
+    sink: impl FnMut(&CaseRecord) -> io::Result<()>,
+) -> Result<(), ExecutorError> {
+    run_cases_with(doc, source, first, options, &OpenLoop, hooks, sink)
+}
+
+/// [`run_cases`] with each case run by `runner`: the same order, streaming and
+/// determinism, whatever a case does (one flight, or a whole targeting run).
+pub fn run_cases_with<S: CaseSource + ?Sized, R: CaseRunner>(
+    doc: &MissionDocument,
+    source: &S,
+    first: usize,
+    options: ExecutorOptions,
+    runner: &R,
+    hooks: Hooks,
+    mut sink: impl FnMut(&R::Record) -> io::Result<()>,
 ) -> Result<(), ExecutorError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
@@ -134,7 +193,7 @@ pub fn run_cases<S: CaseSource + ?Sized>(
     let end = source.len();
     let next = AtomicUsize::new(first);
     let stop = AtomicBool::new(false);
-    let (sender, receiver) = mpsc::channel::<(CaseRecord, io::Result<()>)>();
+    let (sender, receiver) = mpsc::channel::<(R::Record, io::Result<()>)>();
     let mut result = Ok(());
     pool.in_place_scope(|scope| {
         for _ in 0..pool.current_num_threads() {
@@ -147,7 +206,7 @@ pub fn run_cases<S: CaseSource + ?Sized>(
                         break;
                     }
                     let case = source.case(i);
-                    let (record, flight) = fly_case(doc, &case, options.dof);
+                    let (record, flight) = runner.run(doc, &case, options.dof);
                     let hook = match (hooks.on_flight, &flight) {
                         (Some(h), Some(f)) => h(&case, f),
                         _ => Ok(()),
@@ -163,21 +222,16 @@ pub fn run_cases<S: CaseSource + ?Sized>(
             });
         }
         drop(sender);
-        let mut waiting: BTreeMap<usize, (CaseRecord, io::Result<()>)> = BTreeMap::new();
+        let mut waiting: BTreeMap<usize, (R::Record, io::Result<()>)> = BTreeMap::new();
         let mut expected = first;
         'receive: for (record, hook) in receiver.iter() {
-            waiting.insert(record.index, (record, hook));
+            waiting.insert(record.as_ref().index, (record, hook));
             while let Some((record, hook)) = waiting.remove(&expected) {
+                let case = record.as_ref().index;
                 let emitted = hook
-                    .map_err(|source| ExecutorError::Hook {
-                        case: record.index,
-                        source,
-                    })
+                    .map_err(|source| ExecutorError::Hook { case, source })
                     .and_then(|()| {
-                        sink(&record).map_err(|source| ExecutorError::Sink {
-                            case: record.index,
-                            source,
-                        })
+                        sink(&record).map_err(|source| ExecutorError::Sink { case, source })
                     });
                 if let Err(e) = emitted {
                     result = Err(e);

@@ -11,17 +11,23 @@
 //!   its CSV row;
 //! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences, and
 //!   [`problem`]: a mission's targeting problem (free fields, bounds, goals on the
-//!   insertion) solved with it, one flight per evaluation (`lvs target`, `--retarget`).
+//!   insertion) solved with it, one flight per evaluation (`lvs target`), and
+//!   [`retarget`]: a study's cases each flown open loop and then re-targeted
+//!   (`lvs sweep --retarget`).
 
 pub mod cases;
 pub mod executor;
 pub mod monte_carlo;
 pub mod problem;
 pub mod record;
+pub mod retarget;
 pub mod targeting;
 
 pub use cases::{oat_cases, Case, CaseSource};
-pub use executor::{run_case, run_cases, ExecutorError, ExecutorOptions, FlightHook, Hooks};
+pub use executor::{
+    run_case, run_cases, run_cases_with, CaseRunner, ExecutorError, ExecutorOptions, FlightHook,
+    Hooks, OpenLoop,
+};
 pub use monte_carlo::MonteCarlo;
 pub use problem::{GoalQuantity, Overrides, TargetingProblem};
 pub use record::{CaseRecord, InsertionRecord};

@@ -10,7 +10,7 @@
 use crate::record::InsertionRecord;
 use crate::targeting::{solve, FreeParameter, Goal, Solution, SolverOptions, TargetingError};
 use lv_core::dynamics::Dof;
-use lv_core::flight::{fly, FlightOptions, Insertion};
+use lv_core::flight::{fly, Flight, FlightOptions, Insertion};
 use lv_core::mission::{MissionDocument, Target};
 use lv_core::params::{key_in_table, KeyPath, Parameter};
 use lv_core::MissionError;
@@ -261,6 +261,21 @@ impl TargetingProblem {
             key_path: key.to_string(),
             reason,
         };
+        // Every bounds entry names a field, also those not free here (kept for `--free`):
+        // a misspelt key would otherwise never apply.
+        for (name, b) in &section.bounds {
+            let key = key_in_table("targeting.bounds", name);
+            Parameter::parse(name)
+                .and_then(|p| p.key_path(&doc.value))
+                .and_then(|path| Parameter::Path(path).nominal(&doc.value))
+                .map_err(|e| err(&key, e.to_string()))?;
+            if !(b.lower.is_finite() && b.upper.is_finite() && b.lower < b.upper) {
+                return Err(err(
+                    &key,
+                    format!("needs finite lower < upper, got [{}, {}]", b.lower, b.upper),
+                ));
+            }
+        }
         let (free_names, free_key) = match &overrides.free {
             Some(f) => (f.clone(), "--free"),
             None => (section.free.clone(), "targeting.free"),
@@ -432,6 +447,16 @@ impl TargetingProblem {
     /// Re-targets `doc`, starting from its own values of the free parameters (clamped to
     /// their bounds). Each evaluation is one flight.
     pub fn solve(&self, doc: &MissionDocument) -> Result<Targeted, NotTargeted> {
+        self.solve_observed(doc, |_| {})
+    }
+
+    /// [`TargetingProblem::solve`], handing each flight to `observe` as it is flown (the
+    /// first is `doc` as given, when its free values are within their bounds).
+    pub fn solve_observed(
+        &self,
+        doc: &MissionDocument,
+        mut observe: impl FnMut(&Flight),
+    ) -> Result<Targeted, NotTargeted> {
         let mut evaluations = Vec::new();
         let mut free = Vec::with_capacity(self.free.len());
         for f in &self.free {
@@ -465,6 +490,7 @@ impl TargetingProblem {
             let d = self.with_values(doc, x)?;
             let m = d.build().map_err(|e| e.to_string())?;
             let f = fly(&m, FlightOptions { dof: self.dof });
+            observe(&f);
             evaluations.push(Evaluation {
                 x: x.to_vec(),
                 insertion: InsertionRecord::from_flight(&f),

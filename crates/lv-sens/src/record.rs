@@ -152,7 +152,7 @@ pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
 }
 
 /// A float in Rust's shortest round-trip form; empty when not finite.
-fn num(v: f64) -> String {
+pub fn num(v: f64) -> String {
     if v.is_finite() {
         v.to_string()
     } else {
@@ -226,4 +226,10 @@ pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize
     }
     push_results(&mut row, r, nominal);
     row
+}
+
+impl AsRef<CaseRecord> for CaseRecord {
+    fn as_ref(&self) -> &CaseRecord {
+        self
+    }
 }

@@ -306,20 +306,28 @@ pub fn solve(
 /// The Levenberg–Marquardt step for normalized residuals `f` and Jacobian `jac` (against
 /// scaled parameters) with damping `damping`. With at least as many goals as parameters it
 /// solves (JᵀJ + λ diag JᵀJ) δ = −Jᵀf (least squares); with fewer goals it takes the
-/// smallest step that meets the linearized goals, δ = −Jᵀ (JJᵀ + λ diag JJᵀ)⁻¹ f, so the
+/// smallest step that meets the linearized goals, δ = −Jᵀ (JJᵀ + λ c I)⁻¹ f, so the
 /// remaining freedom is spent on changing the parameters as little as possible.
+///
+/// The dual form's damping is a multiple of the identity (c = the mean of diag JJᵀ), not
+/// of diag JJᵀ: Jᵀ(JJᵀ + μI)⁻¹ = (JᵀJ + μI)⁻¹Jᵀ, so every damped step is a descent
+/// direction of the misses and a large λ tends to a short steepest-descent step. Damping
+/// by diag JJᵀ weights the goals unequally, and with rows of unlike size (a flight-path
+/// angle row 30 times the eccentricity row) its steps could raise the misses however
+/// short they were.
 fn damped_step(jac: &DMatrix<f64>, f: &DVector<f64>, damping: f64) -> Option<DVector<f64>> {
-    let damped = |mut a: DMatrix<f64>| {
+    if jac.nrows() >= jac.ncols() {
+        let mut a = jac.transpose() * jac;
         for i in 0..a.nrows() {
             a[(i, i)] += damping * a[(i, i)].max(1e-12);
         }
-        a
-    };
-    if jac.nrows() >= jac.ncols() {
-        let a = damped(jac.transpose() * jac);
         a.lu().solve(&(-(jac.transpose() * f)))
     } else {
-        let a = damped(jac * jac.transpose());
+        let mut a = jac * jac.transpose();
+        let mean_diagonal = (a.trace() / a.nrows() as f64).max(1e-12);
+        for i in 0..a.nrows() {
+            a[(i, i)] += damping * mean_diagonal;
+        }
         a.lu().solve(&(-f)).map(|y| jac.transpose() * y)
     }
 }
@@ -374,6 +382,27 @@ mod tests {
             name: name.into(),
             tolerance,
         }
+    }
+
+    #[test]
+    fn every_damped_minimum_norm_step_lowers_the_misses_to_first_order() {
+        // Two nearly parallel goal rows of unlike size (a flight-path angle and an
+        // eccentricity, say): damping by diag JJᵀ gives, for large damping, a direction
+        // along which the misses grow (fᵀ JJᵀ diag(JJᵀ)⁻¹ f < 0 for this f). The step must be
+        // a descent direction of |f|² at every damping.
+        let jac = DMatrix::from_row_slice(2, 3, &[1.0, 0.1, 0.0, 30.0, 0.0, 1.0]);
+        let f = DVector::from_column_slice(&[1.0, -1.0]);
+        let gradient = jac.transpose() * &f;
+        for damping in [0.0, 1e-3, 1.0, 1e3, 1e6] {
+            let step = damped_step(&jac, &f, damping).unwrap();
+            assert!(
+                step.dot(&gradient) < 0.0,
+                "damping {damping}: step {step} is not a descent direction"
+            );
+        }
+        // With no damping it meets the linearized goals exactly, with the smallest norm.
+        let step = damped_step(&jac, &f, 0.0).unwrap();
+        assert!((&jac * &step + &f).norm() < 1e-12);
     }
 
     #[test]

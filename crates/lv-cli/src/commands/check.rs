@@ -1,7 +1,9 @@
 //! `lvs check`: validate a mission and print its vehicle.
 
 use anyhow::Result;
+use lv_core::dynamics::Dof;
 use lv_core::mission::Mission;
+use lv_sens::problem::{short_number, Overrides, TargetingProblem};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -21,7 +23,17 @@ fn fairing_stages(m: &Mission) -> usize {
 }
 
 pub fn run(path: Option<&Path>) -> Result<()> {
-    let m = super::load_document(path)?.build()?;
+    let doc = super::load_document(path)?;
+    let m = doc.build()?;
+    // The targeting problem is checked too (bounds, goals), as `lvs target` would.
+    let targeting = match doc.config()?.targeting {
+        Some(_) => Some(TargetingProblem::from_document(
+            &doc,
+            &Overrides::default(),
+            Dof::Six,
+        )?),
+        None => None,
+    };
     let source = super::source_label(path);
     let v = &m.vehicle;
     let carried = fairing_stages(&m);
@@ -129,6 +141,31 @@ pub fn run(path: Option<&Path>) -> Result<()> {
                 .map(|d| d.param.to_string())
                 .collect::<Vec<_>>()
                 .join(", ")
+        )?;
+    }
+    if let Some(p) = &targeting {
+        let goals: Vec<String> = p
+            .goals
+            .iter()
+            .map(|g| {
+                format!(
+                    "{} = {} ± {}",
+                    g.quantity.name(),
+                    short_number(g.value),
+                    short_number(g.tolerance)
+                )
+            })
+            .collect();
+        writeln!(
+            out,
+            "targeting (lvs target, lvs sweep --retarget): free {}; goals {}; at most {} flights",
+            p.free
+                .iter()
+                .map(|f| f.path.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            goals.join(", "),
+            p.max_flights
         )?;
     }
     writeln!(out)?;

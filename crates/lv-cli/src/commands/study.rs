@@ -14,7 +14,10 @@ use lv_core::dynamics::Dof;
 use lv_core::mission::MissionDocument;
 use lv_sens::monte_carlo::fnv1a64;
 use lv_sens::record::{CaseRecord, InsertionRecord};
-use lv_sens::{run_case, run_cases, Case, CaseSource, ExecutorOptions, FlightHook, Hooks};
+use lv_sens::{
+    run_case, run_cases_with, Case, CaseRunner, CaseSource, ExecutorOptions, FlightHook, Hooks,
+    OpenLoop,
+};
 use std::fs::OpenOptions;
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -121,6 +124,17 @@ impl Study<'_> {
         source: &S,
         row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> String,
     ) -> Result<StudyOutcome> {
+        self.execute_with(source, &OpenLoop, row)
+    }
+
+    /// [`Study::execute`] with each case run by `runner` (re-targeted cases, say); `row`
+    /// gets the case's record and the nominal's open-loop insertion.
+    pub fn execute_with<S: CaseSource, R: CaseRunner>(
+        &self,
+        source: &S,
+        runner: &R,
+        row: impl Fn(&R::Record, Option<&InsertionRecord>) -> String,
+    ) -> Result<StudyOutcome> {
         std::fs::create_dir_all(self.out_dir)
             .map_err(|e| BadInput(format!("--out {}: {e}", self.out_dir.display())))?;
         if let Some(dir) = self.keep_trajectories {
@@ -185,9 +199,10 @@ impl Study<'_> {
                 .map(|_| &write_trajectory as &FlightHook),
             on_case_done: Some(&tick),
         };
-        run_cases(self.doc, source, done, self.options, hooks, |r| {
-            if r.index == 0 {
-                nominal = r.insertion;
+        run_cases_with(self.doc, source, done, self.options, runner, hooks, |r| {
+            let case = r.as_ref();
+            if case.index == 0 {
+                nominal = case.insertion;
             }
             writeln!(file, "{}", row(r, nominal.as_ref()))?;
             file.flush()

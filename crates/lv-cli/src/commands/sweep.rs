@@ -1,11 +1,14 @@
 //! `lvs sweep`: one-at-a-time sensitivity study.
 
 use super::study::{StudyFlags, StudyTable};
+use super::target::{parse_free, parse_goals, print_problem};
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::params::{NamedParam, Parameter};
 use lv_sens::cases::{linspace, oat_cases};
+use lv_sens::problem::{Overrides, TargetingProblem};
 use lv_sens::record::{csv_row, SWEEP_COLUMNS};
+use lv_sens::retarget::{retarget_columns, retarget_row, Retarget};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -18,7 +21,15 @@ pub struct SweepArgs<'a> {
     pub to: Option<f64>,
     pub steps: Option<usize>,
     pub values: Option<&'a str>,
+    /// `--retarget`, with its `--free` / `--goal`.
+    pub retarget: Option<RetargetArgs<'a>>,
     pub study: &'a StudyFlags,
+}
+
+/// `--retarget`'s lists in place of the mission's `[targeting]` ones.
+pub struct RetargetArgs<'a> {
+    pub free: Option<&'a str>,
+    pub goals: Option<&'a str>,
 }
 
 pub fn run(a: SweepArgs) -> Result<()> {
@@ -81,16 +92,42 @@ pub fn run(a: SweepArgs) -> Result<()> {
         sweeps.push((p, deltas));
     }
     let cases = oat_cases(&sweeps);
-    let study = a.study.study(
-        &doc,
-        options,
-        "sweep.csv",
-        SWEEP_COLUMNS.to_string(),
-        format!("sweep {cases:?}"),
-    );
-    let outcome = study.execute(&cases, csv_row)?;
-    let rows = read_sweep_csv(&outcome.path)?;
     let mut out = io::stdout().lock();
+    let outcome = match &a.retarget {
+        None => a
+            .study
+            .study(
+                &doc,
+                options,
+                "sweep.csv",
+                SWEEP_COLUMNS.to_string(),
+                format!("sweep {cases:?}"),
+            )
+            .execute(&cases, csv_row)?,
+        Some(r) => {
+            let overrides = Overrides {
+                free: r.free.map(parse_free),
+                goals: r.goals.map(parse_goals).transpose()?,
+            };
+            let problem = TargetingProblem::from_document(&doc, &overrides, options.dof)?;
+            writeln!(out, "each case re-targeted after its open-loop flight;")?;
+            print_problem(&mut out, &problem)?;
+            writeln!(out)?;
+            out.flush()?;
+            let study = a.study.study(
+                &doc,
+                options,
+                "sweep.csv",
+                retarget_columns(&problem),
+                format!("sweep {cases:?} retarget {problem:?}"),
+            );
+            let outcome =
+                study.execute_with(&cases, &Retarget { problem: &problem }, retarget_row)?;
+            print_retargeted(&mut out, &problem, &outcome.path)?;
+            outcome
+        }
+    };
+    let rows = read_sweep_csv(&outcome.path)?;
     if a.study.resume {
         writeln!(
             out,
@@ -99,6 +136,78 @@ pub fn run(a: SweepArgs) -> Result<()> {
         )?;
     }
     print_summary(&mut out, &rows, &outcome.path)?;
+    Ok(())
+}
+
+/// Per case: the open-loop miss beside the re-targeting's outcome and cost.
+fn print_retargeted(out: &mut dyn Write, p: &TargetingProblem, path: &Path) -> Result<()> {
+    let t = StudyTable::read(path)?;
+    let (param, status, rt_status) = (
+        t.texts("param")?,
+        t.texts("status")?,
+        t.texts("retarget_status")?,
+    );
+    let [delta, d_alt, d_v, d_incl, flights, rt_alt, rt_ecc] = [
+        "delta",
+        "d_alt_m",
+        "d_v_mps",
+        "d_incl_deg",
+        "retarget_flights",
+        "retargeted_alt_m",
+        "retargeted_ecc",
+    ]
+    .map(|name| t.numbers(name));
+    let (delta, d_alt, d_v, d_incl, flights, rt_alt, rt_ecc) =
+        (delta?, d_alt?, d_v?, d_incl?, flights?, rt_alt?, rt_ecc?);
+    let changes = p
+        .free
+        .iter()
+        .map(|f| t.numbers(&format!("change_{}", f.path)))
+        .collect::<Result<Vec<_>>>()?;
+    let cell =
+        |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
+    writeln!(out, "changes from nominal of the free parameters:")?;
+    for (k, f) in p.free.iter().enumerate() {
+        writeln!(out, "  c{} = {}", k + 1, f.path)?;
+    }
+    write!(
+        out,
+        "\n{:<16} {:>8} {:>10} | {:>12} {:>9} {:>10} | {:>9} {:>7}",
+        "parameter", "delta", "status", "d_alt_km", "d_v_mps", "d_incl_deg", "retarget", "flights"
+    )?;
+    for k in 0..p.free.len() {
+        write!(out, " {:>10}", format!("c{}", k + 1))?;
+    }
+    writeln!(out, " {:>11} {:>9}", "alt_km", "ecc")?;
+    for k in 0..param.len() {
+        write!(
+            out,
+            "{:<16} {:>8} {:>10} | {:>12} {:>9} {:>10} | {:>9} {:>7}",
+            param[k],
+            short(delta[k].unwrap_or(0.0)),
+            status[k],
+            cell(d_alt[k].map(|v| v / 1e3), 3),
+            cell(d_v[k], 2),
+            cell(d_incl[k], 4),
+            rt_status[k],
+            cell(flights[k], 0),
+        )?;
+        for c in &changes {
+            write!(out, " {:>10}", cell(c[k], 4))?;
+        }
+        writeln!(
+            out,
+            " {:>11} {:>9}",
+            cell(rt_alt[k].map(|v| v / 1e3), 3),
+            cell(rt_ecc[k], 6)
+        )?;
+    }
+    let met = rt_status.iter().filter(|s| **s == "met").count();
+    writeln!(
+        out,
+        "\n{met} of {} cases re-targeted within every goal's tolerance",
+        rt_status.len()
+    )?;
     Ok(())
 }
 

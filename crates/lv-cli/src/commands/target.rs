@@ -160,7 +160,9 @@ fn command_line(a: &TargetArgs) -> String {
     s
 }
 
-fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()> {
+/// The problem: free parameters with start, bounds and scale, goals, and how the
+/// remaining freedom is used.
+pub fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()> {
     writeln!(out, "free parameters (start, bounds, scale):")?;
     for f in &p.free {
         let alias = if f.name == f.path.to_string() {

@@ -12,6 +12,15 @@ pub fn missions_dir() -> PathBuf {
         .unwrap()
 }
 
+/// The committed Minotaur-I mission's path, as an argument.
+pub fn minotaur_mission() -> String {
+    missions_dir()
+        .join("minotaur1_sso.toml")
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
 /// The Minotaur-I mission text with its table paths made absolute, so that a mutated copy
 /// written anywhere still finds them.
 pub fn default_text() -> String {

@@ -1,0 +1,230 @@
+//! Re-targeted cases: each case is flown as given (the open-loop miss a sensitivity study
+//! reports) and then re-targeted with the mission's targeting problem, which says whether
+//! the target can still be reached by the free parameters within their bounds, and at what
+//! change of them. The open-loop flight is the search's first flight, not an extra one.
+
+use crate::cases::Case;
+use crate::executor::{case_document, case_record, invalid, CaseRunner};
+use crate::problem::TargetingProblem;
+use crate::record::{csv_row, num, CaseRecord, InsertionRecord, INSERTION_COLUMNS, SWEEP_COLUMNS};
+use crate::targeting::TargetingError;
+use lv_core::dynamics::Dof;
+use lv_core::flight::{fly, Flight, FlightOptions};
+use lv_core::mission::MissionDocument;
+use lv_core::params::Parameter;
+
+/// How the re-targeting of a case ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RetargetStatus {
+    /// Every goal within its tolerance.
+    Met,
+    /// The search stopped short of a goal (budget, bounds, or no better step); the best
+    /// point found is reported.
+    NotMet,
+    /// A flight of the search failed to reach insertion, or the problem does not apply.
+    Failed,
+    /// The case itself could not be built, so nothing was flown.
+    NotRun,
+}
+
+impl RetargetStatus {
+    /// The name in `sweep.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Met => "met",
+            Self::NotMet => "not_met",
+            Self::Failed => "failed",
+            Self::NotRun => "not_run",
+        }
+    }
+}
+
+/// What re-targeting one case gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retargeted {
+    /// How it ended.
+    pub status: RetargetStatus,
+    /// Flights the search used (the first is the case as given).
+    pub flights: usize,
+    /// The free parameters' values at the result (the best point when not met; NaN when
+    /// there is none), in their fields' units, in the problem's order.
+    pub values: Vec<f64>,
+    /// The same, minus the nominal mission's values: what re-targeting the case costs.
+    pub changes: Vec<f64>,
+    /// The insertion at the result (the best point when not met).
+    pub insertion: Option<InsertionRecord>,
+    /// Why, when not met.
+    pub reason: String,
+}
+
+/// One case of a re-targeted study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RetargetRecord {
+    /// The case as given (open loop).
+    pub open_loop: CaseRecord,
+    /// The case re-targeted.
+    pub retargeted: Retargeted,
+}
+
+impl AsRef<CaseRecord> for RetargetRecord {
+    fn as_ref(&self) -> &CaseRecord {
+        &self.open_loop
+    }
+}
+
+/// Runs each case open loop, then re-targets it with `problem`, whose free parameters'
+/// starting values (`FreeSpec::start`) are the nominal's: the reported changes are from
+/// the nominal, also when the swept parameter is itself free.
+#[derive(Debug, Clone)]
+pub struct Retarget<'a> {
+    /// The problem, made from the nominal mission.
+    pub problem: &'a TargetingProblem,
+}
+
+impl CaseRunner for Retarget<'_> {
+    type Record = RetargetRecord;
+
+    /// Flies with the problem's model (`TargetingProblem::dof`, which the study sets from
+    /// the same `--dof`).
+    fn run(
+        &self,
+        doc: &MissionDocument,
+        case: &Case,
+        _dof: Dof,
+    ) -> (RetargetRecord, Option<Flight>) {
+        let problem = self.problem;
+        let n = problem.free.len();
+        let not_run = |open_loop: CaseRecord| RetargetRecord {
+            retargeted: Retargeted {
+                status: RetargetStatus::NotRun,
+                flights: 0,
+                values: vec![f64::NAN; n],
+                changes: vec![f64::NAN; n],
+                insertion: None,
+                reason: "the case could not be built".into(),
+            },
+            open_loop,
+        };
+        let (d, values) = match case_document(doc, case) {
+            Ok(dv) => dv,
+            Err(record) => return (not_run(*record), None),
+        };
+        let target = match d.build() {
+            Ok(m) => m.target,
+            Err(e) => return (not_run(invalid(case, e.to_string())), None),
+        };
+        // The search's first flight is the case as given when its free values are within
+        // their bounds (the search starts there); otherwise the case is flown on its own.
+        let starts_as_given = problem.free.iter().all(|f| {
+            Parameter::Path(f.path.clone())
+                .nominal(&d.value)
+                .is_ok_and(|v| (f.lower..=f.upper).contains(&v))
+        });
+        let mut first: Option<Flight> = None;
+        let result = problem.solve_observed(&d, |f| {
+            if first.is_none() && starts_as_given {
+                first = Some(f.clone());
+            }
+        });
+        let open_loop_flight = match first {
+            Some(f) => f,
+            None => {
+                let m = d.build().expect("built above");
+                fly(&m, FlightOptions { dof: problem.dof })
+            }
+        };
+        let open_loop = case_record(case, values, &open_loop_flight, target);
+        let nominal: Vec<f64> = problem.free.iter().map(|f| f.start).collect();
+        let changes = |x: &[f64]| x.iter().zip(&nominal).map(|(v, s)| v - s).collect();
+        let retargeted = match result {
+            Ok(t) => Retargeted {
+                status: RetargetStatus::Met,
+                flights: t.solution.evaluations,
+                changes: changes(&t.solution.x),
+                values: t.solution.x,
+                insertion: Some(t.insertion),
+                reason: String::new(),
+            },
+            Err(failure) => {
+                let flights = failure.evaluations.len();
+                match *failure.error {
+                    TargetingError::NotMet {
+                        goal,
+                        residual,
+                        tolerance,
+                        best,
+                        reason,
+                        ..
+                    } => Retargeted {
+                        status: RetargetStatus::NotMet,
+                        flights,
+                        insertion: failure
+                            .evaluations
+                            .iter()
+                            .rev()
+                            .find(|e| e.x == best)
+                            .and_then(|e| e.insertion),
+                        changes: changes(&best),
+                        values: best,
+                        reason: format!(
+                            "goal {goal} missed by {residual:.4e} (tolerance {tolerance:e}); {reason}"
+                        ),
+                    },
+                    other => Retargeted {
+                        status: RetargetStatus::Failed,
+                        flights,
+                        values: vec![f64::NAN; n],
+                        changes: vec![f64::NAN; n],
+                        insertion: None,
+                        reason: other.to_string(),
+                    },
+                }
+            }
+        };
+        (
+            RetargetRecord {
+                open_loop,
+                retargeted,
+            },
+            Some(open_loop_flight),
+        )
+    }
+}
+
+/// Header of a re-targeted `sweep.csv`: the open-loop columns of [`SWEEP_COLUMNS`], then
+/// `retarget_status`, `retarget_flights`, one `change_<key path>` column per free
+/// parameter (its change from the nominal, in the field's unit), the re-targeted insertion
+/// as `retargeted_<column>` and `retarget_reason`.
+pub fn retarget_columns(problem: &TargetingProblem) -> String {
+    let mut h = format!("{SWEEP_COLUMNS},retarget_status,retarget_flights");
+    for f in &problem.free {
+        h.push_str(&format!(",change_{}", f.path));
+    }
+    for c in INSERTION_COLUMNS {
+        h.push_str(&format!(",retargeted_{c}"));
+    }
+    h.push_str(",retarget_reason");
+    h
+}
+
+/// One row of a re-targeted `sweep.csv` (empty fields where there is no value).
+pub fn retarget_row(r: &RetargetRecord, nominal: Option<&InsertionRecord>) -> String {
+    let t = &r.retargeted;
+    let mut row = csv_row(&r.open_loop, nominal);
+    row.push_str(&format!(",{},{}", t.status.name(), t.flights));
+    for c in &t.changes {
+        row.push(',');
+        row.push_str(&num(*c));
+    }
+    match &t.insertion {
+        Some(i) => {
+            for v in i.values() {
+                row.push(',');
+                row.push_str(&num(v));
+            }
+        }
+        None => row.push_str(&",".repeat(INSERTION_COLUMNS.len())),
+    }
+    row.push_str(&format!(",\"{}\"", t.reason.replace('"', "'")));
+    row
+}
