@@ -13,10 +13,13 @@ VENV=target/test-venv
 rm -rf "$VENV"
 "$PYTHON" -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "maturin>=1.5,<2" "pytest>=7"
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.5,<2"
 rm -rf target/wheels
 "$VENV/bin/maturin" build --release --quiet --manifest-path python/Cargo.toml --out target/wheels \
     --interpreter "$VENV/bin/python"
-"$VENV/bin/python" -m pip install --quiet --force-reinstall target/wheels/lvs-*.whl
+WHEEL=$(ls target/wheels/lvs-*.whl)
+"$VENV/bin/python" -m pip install --quiet --force-reinstall "$WHEEL[test]"
+# The Python results are compared with the CLI's files: the binary the Rust tests built.
+export LVS_BIN="$PWD/target/debug/lvs"
 # Run from the tests folder so that `import lvs` finds the installed wheel, not the source.
-(cd python && "../$VENV/bin/python" -m pytest -W error -q tests)
+(cd python/tests && "../../$VENV/bin/python" -m pytest -W error -q .)

@@ -1,30 +1,39 @@
-//! `lvs._lvs`: the compiled core of the Python package `lvs`.
+//! `lvs._lvs`: the compiled core of the Python package `lvs`, the same engine as the
+//! `lvs` command line (lv-core and lv-sens), not a second one.
 //!
-//! Minimal until the Python issue lands: the package version and the US 1976 atmosphere
-//! at one altitude, enough to prove the build and the test pipeline end to end.
+//! Kept thin: missions and their flights ([`mission`]), studies run in parallel in Rust
+//! with the GIL released ([`studies`]), the environment models vectorized over arrays
+//! ([`environment`]) and the exception tree ([`errors`]). Tables come back as the CLI's
+//! own CSV text or as NumPy arrays; the pure-Python package turns them into pandas.
 
-use lv_core::environment::AtmosphereModel;
-use pyo3::exceptions::PyValueError;
+mod environment;
+mod errors;
+mod mission;
+mod studies;
+
 use pyo3::prelude::*;
-
-/// US Standard Atmosphere 1976 at geometric altitude `alt_m` (m): returns
-/// `(temperature_k, pressure_pa, density_kg_m3, speed_of_sound_m_s)`.
-#[pyfunction]
-fn atmosphere(alt_m: f64) -> PyResult<(f64, f64, f64, f64)> {
-    let s = AtmosphereModel::UsStandard1976
-        .state_at(alt_m)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    Ok((
-        s.temperature_k,
-        s.pressure_pa,
-        s.density_kg_m3,
-        s.speed_of_sound_m_s,
-    ))
-}
 
 #[pymodule]
 fn _lvs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add_function(wrap_pyfunction!(atmosphere, m)?)?;
+    m.add("LvsError", py.get_type::<errors::LvsError>())?;
+    m.add("MissionError", py.get_type::<errors::MissionError>())?;
+    m.add_class::<mission::Mission>()?;
+    m.add_function(wrap_pyfunction!(studies::sweep_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::monte_carlo_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::atmosphere, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::geodetic_to_ecef, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::ecef_to_geodetic, m)?)?;
+    m.add_function(wrap_pyfunction!(environment::gravity_ecef, m)?)?;
+    m.add(
+        "INSERTION_COLUMNS",
+        lv_sens::record::INSERTION_COLUMNS.to_vec(),
+    )?;
+    m.add(
+        "TRAJECTORY_COLUMNS",
+        lv_sens::flight_output::TRAJECTORY_COLUMNS.to_vec(),
+    )?;
     Ok(())
 }

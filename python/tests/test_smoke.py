@@ -18,6 +18,6 @@ def test_sea_level_atmosphere_is_the_standard_one():
     assert a == pytest.approx(340.294, rel=1e-5)
 
 
-def test_below_the_model_is_a_value_error():
-    with pytest.raises(ValueError, match="below"):
+def test_below_the_model_is_an_lvs_error():
+    with pytest.raises(lvs.LvsError, match="below"):
         lvs.atmosphere(-6000.0)

@@ -336,6 +336,12 @@ impl fmt::Display for KeyPath {
     }
 }
 
+/// Unit of a field, from the suffix of its key, which by the mission files' convention
+/// names it (`…isp_vac_s` → `s`, `…mass_kg` → `kg`, `…azimuth_deg` → `deg`).
+pub fn field_unit(key: &str) -> &str {
+    key.rsplit('_').next().unwrap_or("")
+}
+
 /// `table.key` for a message, the key quoted when it is not a bare TOML key:
 /// `dispersions.stage1_isp`, `targeting.bounds."flight.pitchover.end_s"`.
 pub fn key_in_table(table: &str, key: &str) -> String {

@@ -1,12 +1,14 @@
 //! lv-sens: sensitivity studies on lvs missions.
 //!
-//! Three parts with one job each:
+//! Parts with one job each:
 //! - the case generators, [`cases`] (one-at-a-time grids) and [`monte_carlo`] (samples
 //!   drawn from the mission's dispersions), turn a nominal mission and parameter changes
 //!   into numbered cases, case 0 being the nominal;
 //! - [`executor`]: runs cases on a rayon pool, each case building its own perturbed
 //!   mission from the document (it never reaches into the integrator), a failing case
 //!   becoming a record with its status rather than an abort;
+//! - [`flight_output`]: one flight's trajectory rows and summary record, as `lvs run`
+//!   writes them and Python returns them;
 //! - [`record`]: one record per case, emitted in case order whatever the thread count, and
 //!   its CSV row;
 //! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences, and
@@ -17,6 +19,7 @@
 
 pub mod cases;
 pub mod executor;
+pub mod flight_output;
 pub mod monte_carlo;
 pub mod problem;
 pub mod record;

@@ -1,7 +1,7 @@
 //! `lvs params`: the named parameters of a mission.
 
 use anyhow::Result;
-use lv_core::params::Parameter;
+use lv_core::params::{field_unit, Parameter};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -35,9 +35,4 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         "\nAny numeric field can also be swept by its key path (change added in the field's own unit), e.g. vehicle.stage[2].motor.burn_time_s; indices are zero-based."
     )?;
     Ok(())
-}
-
-/// Unit of a field, from the suffix of its key (`isp_vac_s` → `s`, `mass_kg` → `kg`).
-fn field_unit(key: &str) -> &str {
-    key.rsplit('_').next().unwrap_or("")
 }
