@@ -5,6 +5,7 @@
 
 mod commands;
 mod output;
+mod plot;
 
 use clap::{Parser, Subcommand};
 use lv_core::MissionError;
@@ -40,6 +41,9 @@ enum Command {
         /// key path's new value (e.g. vehicle.payload.mass_kg=310). Repeatable.
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// Also draw the figures (SVG and PNG) into the output folder, as `lvs plot`.
+        #[arg(long)]
+        plot: bool,
     },
     /// One-at-a-time sensitivity sweep (the paper's Section 4): writes sweep.csv.
     Sweep {
@@ -125,6 +129,23 @@ enum Command {
         #[arg(long, default_value = "lvs-output")]
         out: PathBuf,
     },
+    /// Draw the figures (SVG and PNG) of a results folder: a flight's (trajectory.csv and
+    /// summary.json), a sweep's (sweep.csv) and a Monte Carlo's (mc.csv).
+    Plot {
+        /// The folder `lvs run`, `lvs sweep` or `lvs mc` wrote.
+        dir: PathBuf,
+        /// The mission whose target gives the accuracy limits drawn (default: embedded).
+        #[arg(long)]
+        mission: Option<PathBuf>,
+    },
+    /// Write DIR/report.html: the folder's tables and figures in one page that opens offline.
+    Report {
+        /// The folder `lvs run`, `lvs sweep` or `lvs mc` wrote.
+        dir: PathBuf,
+        /// The mission whose target gives the accuracy limits drawn (default: embedded).
+        #[arg(long)]
+        mission: Option<PathBuf>,
+    },
     /// Report the Earth models at the launch site.
     Site {
         /// Mission TOML file.
@@ -173,7 +194,8 @@ fn main() -> ExitCode {
             dof,
             out,
             set,
-        } => commands::run::run(mission.as_deref(), dof, &out, &set),
+            plot,
+        } => commands::run::run(mission.as_deref(), dof, &out, &set, plot),
         Command::Site { mission } => commands::site::run(mission.as_deref()),
         Command::Sweep {
             mission,
@@ -223,6 +245,8 @@ fn main() -> ExitCode {
             sets: &set,
         }),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
+        Command::Plot { dir, mission } => commands::plot::run(&dir, mission.as_deref()),
+        Command::Report { dir, mission } => commands::plot::report(&dir, mission.as_deref()),
         Command::Verify { suite, out } => commands::verify::run(&suite, &out),
         Command::Params { mission } => commands::params::run(mission.as_deref()),
         Command::Atmosphere {

@@ -63,6 +63,9 @@ pub fn run(path: Option<&Path>, samples: usize, seed: u64, flags: &StudyFlags) -
         outcome.path.display(),
         summary_path.display()
     )?;
+    if flags.plot {
+        super::plot::after(&flags.out, mission.target.as_ref())?;
+    }
     Ok(())
 }
 

@@ -4,6 +4,7 @@ pub mod atmosphere;
 pub mod check;
 pub mod mc;
 pub mod params;
+pub mod plot;
 pub mod run;
 pub mod site;
 pub mod study;

@@ -40,7 +40,13 @@ pub fn apply_sets(doc: &mut lv_core::mission::MissionDocument, sets: &[String]) 
     Ok(())
 }
 
-pub fn run(path: Option<&Path>, dof: u8, out_dir: &Path, sets: &[String]) -> Result<()> {
+pub fn run(
+    path: Option<&Path>,
+    dof: u8,
+    out_dir: &Path,
+    sets: &[String],
+    plot: bool,
+) -> Result<()> {
     let dof = match dof {
         3 => Dof::Three,
         6 => Dof::Six,
@@ -73,6 +79,9 @@ pub fn run(path: Option<&Path>, dof: u8, out_dir: &Path, sets: &[String]) -> Res
         out_dir,
         path,
     )?;
+    if plot {
+        super::plot::after(out_dir, mission.target.as_ref())?;
+    }
     Ok(())
 }
 

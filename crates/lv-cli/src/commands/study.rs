@@ -44,6 +44,9 @@ pub struct StudyFlags {
     /// Write each case's trajectory as DIR/case_NNNNNN.csv (none are kept otherwise).
     #[arg(long, value_name = "DIR")]
     pub keep_trajectories: Option<PathBuf>,
+    /// Also draw the study's figures (SVG and PNG) into the output folder, as `lvs plot`.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 impl StudyFlags {

@@ -136,6 +136,9 @@ pub fn run(a: SweepArgs) -> Result<()> {
         )?;
     }
     print_summary(&mut out, &rows, &outcome.path)?;
+    if a.study.plot {
+        super::plot::after(&a.study.out, mission.target.as_ref())?;
+    }
     Ok(())
 }
 

@@ -436,6 +436,7 @@ fn plot_quantity(
             .flat_map(|t| t.2.iter().map(|p| p.1))
             .chain([-tolerance, tolerance]),
     );
+    crate::plot::register_font();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 700)).into_drawing_area();

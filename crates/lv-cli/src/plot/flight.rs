@@ -1,0 +1,336 @@
+//! A flight's figures, from `trajectory.csv` and `summary.json`: altitude, velocity and
+//! flight-path angle against time (the paper's Figs. 2–4), loads (dynamic pressure, Mach,
+//! axial acceleration), attitude (angle of attack and TVC deflections, 6DOF), and the
+//! ground track. Each stage is its own series; the events are grey vertical lines.
+
+use super::{add_legend, colour, draw_legend, draw_markers, padded_range, text, Drawn, Figure};
+use crate::commands::study::StudyTable;
+use anyhow::{Context, Result};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Markers drawn on each stage's line (besides the line itself).
+const MARKERS_PER_STAGE: usize = 8;
+
+/// What the figures need of a flight.
+pub struct FlightData {
+    /// Time since lift-off, s, per row.
+    pub t_s: Vec<f64>,
+    /// Stage number per row.
+    pub stage: Vec<i64>,
+    /// Numeric trajectory columns by name.
+    pub columns: BTreeMap<String, Vec<f64>>,
+    /// Event names and times, s.
+    pub events: Vec<(String, f64)>,
+    /// Whether the flight was 6DOF (attitude figures make sense).
+    pub six_dof: bool,
+}
+
+impl FlightData {
+    /// Reads `DIR/trajectory.csv` and `DIR/summary.json`.
+    pub fn read(dir: &Path) -> Result<Self> {
+        let table = StudyTable::read(&dir.join("trajectory.csv"))?;
+        let mut columns = BTreeMap::new();
+        for name in [
+            "alt_m",
+            "v_inertial_mps",
+            "gamma_inertial_deg",
+            "qbar_pa",
+            "mach",
+            "axial_accel_g",
+            "alpha_deg",
+            "tvc_pitch_deg",
+            "tvc_yaw_deg",
+            "lat_deg",
+            "lon_deg",
+        ] {
+            let values = table.numbers(name)?;
+            columns.insert(
+                name.to_string(),
+                values.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
+            );
+        }
+        let t_s = table
+            .numbers("t_s")?
+            .iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect();
+        let stage = table
+            .numbers("stage")?
+            .iter()
+            .map(|v| v.unwrap_or(0.0) as i64)
+            .collect();
+        let path = dir.join("summary.json");
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(&path)
+                .with_context(|| format!("reading {}", path.display()))?,
+        )
+        .with_context(|| format!("reading {}", path.display()))?;
+        let events = summary["events"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|e| Some((e["name"].as_str()?.to_string(), e["t_s"].as_f64()?)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok(Self {
+            t_s,
+            stage,
+            columns,
+            events,
+            six_dof: summary["dof"] == "6dof",
+        })
+    }
+
+    /// The stages flown, in order.
+    fn stages(&self) -> Vec<i64> {
+        let mut s: Vec<i64> = Vec::new();
+        for &k in &self.stage {
+            if !s.contains(&k) {
+                s.push(k);
+            }
+        }
+        s
+    }
+
+    /// `(x, y)` of each row of `stage`, `y` divided by `per_unit`.
+    pub fn series(&self, x: &[f64], column: &str, per_unit: f64, stage: i64) -> Vec<(f64, f64)> {
+        let y = &self.columns[column];
+        (0..self.t_s.len())
+            .filter(|&i| self.stage[i] == stage && x[i].is_finite() && y[i].is_finite())
+            .map(|i| (x[i], y[i] / per_unit))
+            .collect()
+    }
+}
+
+/// Draws one stage's line (one polyline, in the file's row order) with a few markers, and
+/// its legend entry.
+fn stage_series<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    k: usize,
+    stage: i64,
+    points: &[(f64, f64)],
+) -> Drawn {
+    let series = chart
+        .draw_series(LineSeries::new(
+            points.iter().copied(),
+            colour(k).stroke_width(2),
+        ))
+        .map_err(text)?;
+    add_legend(series, k, format!("stage {stage}"));
+    let every = (points.len() / MARKERS_PER_STAGE).max(1);
+    let marks: Vec<(f64, f64)> = points.iter().step_by(every).copied().collect();
+    draw_markers(chart, k, &marks)
+}
+
+/// One panel of a time figure: a trajectory column against time.
+pub struct Panel {
+    /// Column of `trajectory.csv`.
+    pub column: &'static str,
+    /// Divisor from the column's unit to the axis's (1000 for m → km).
+    pub per_unit: f64,
+    /// Axis label, with its unit.
+    pub label: &'static str,
+}
+
+/// Columns against time, one panel each, every stage a series.
+pub struct TimeFigure<'a> {
+    /// File stem.
+    pub stem: &'static str,
+    /// Caption.
+    pub title: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Where the stage key goes in the first panel.
+    pub legend: SeriesLabelPosition,
+    /// The flight.
+    pub data: &'a FlightData,
+}
+
+impl Figure for TimeFigure<'_> {
+    fn stem(&self) -> &str {
+        self.stem
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (900, 120 + 360 * self.panels.len() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
+        root.fill(&WHITE).map_err(text)?;
+        let root = root.titled(&self.title, ("sans-serif", 22)).map_err(text)?;
+        let areas = root.split_evenly((self.panels.len(), 1));
+        let d = self.data;
+        let t_range = padded_range(d.t_s.iter().copied(), 1.0);
+        // The stage key is the same in every panel: drawn in the first only.
+        let mut first = true;
+        for (area, panel) in areas.iter().zip(&self.panels) {
+            let y_range = padded_range(
+                d.columns[panel.column].iter().map(|v| v / panel.per_unit),
+                1e-9,
+            );
+            let mut chart = ChartBuilder::on(area)
+                .margin(14)
+                .x_label_area_size(44)
+                .y_label_area_size(76)
+                .build_cartesian_2d(t_range.clone(), y_range.clone())
+                .map_err(text)?;
+            chart
+                .configure_mesh()
+                .x_desc("time since lift-off (s)")
+                .y_desc(panel.label)
+                .label_style(("sans-serif", 15))
+                .bold_line_style(RGBColor(225, 225, 225))
+                .light_line_style(TRANSPARENT)
+                .draw()
+                .map_err(text)?;
+            for (_, t) in &d.events {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(*t, y_range.start), (*t, y_range.end)],
+                        5,
+                        5,
+                        RGBColor(150, 150, 150).stroke_width(1),
+                    ))
+                    .map_err(text)?;
+            }
+            for (k, stage) in d.stages().into_iter().enumerate() {
+                let points = d.series(&d.t_s, panel.column, panel.per_unit, stage);
+                stage_series(&mut chart, k, stage, &points)?;
+            }
+            if first {
+                draw_legend(&mut chart, self.legend.clone())?;
+            }
+            first = false;
+        }
+        Ok(())
+    }
+}
+
+/// Latitude against longitude, every stage a series, lift-off and the last point marked.
+pub struct GroundTrack<'a> {
+    /// The flight.
+    pub data: &'a FlightData,
+}
+
+impl Figure for GroundTrack<'_> {
+    fn stem(&self) -> &str {
+        "ground_track"
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
+        root.fill(&WHITE).map_err(text)?;
+        let d = self.data;
+        let lon = &d.columns["lon_deg"];
+        let lat = &d.columns["lat_deg"];
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                "Ground track (WGS-84 geodetic); no stage impact points: spent stages are not flown",
+                ("sans-serif", 18),
+            )
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(
+                padded_range(lon.iter().copied(), 1.0),
+                padded_range(lat.iter().copied(), 1.0),
+            )
+            .map_err(text)?;
+        chart
+            .configure_mesh()
+            .x_desc("longitude (deg)")
+            .y_desc("latitude (deg)")
+            .label_style(("sans-serif", 15))
+            .bold_line_style(RGBColor(225, 225, 225))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(text)?;
+        for (k, stage) in d.stages().into_iter().enumerate() {
+            let points = d.series(lon, "lat_deg", 1.0, stage);
+            stage_series(&mut chart, k, stage, &points)?;
+        }
+        let ends = [(0, "lift-off"), (lon.len().saturating_sub(1), "end")];
+        for (i, name) in ends {
+            if let (Some(&x), Some(&y)) = (lon.get(i), lat.get(i)) {
+                chart
+                    .draw_series([EmptyElement::at((x, y))
+                        + Circle::new((0, 0), 6, BLACK.stroke_width(2))
+                        + Text::new(name, (8, -16), ("sans-serif", 15))])
+                    .map_err(text)?;
+            }
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        Ok(())
+    }
+}
+
+/// Writes every flight figure of `dir` into `dir`; returns the written files.
+pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let d = FlightData::read(dir)?;
+    let panel = |column, per_unit, label| Panel {
+        column,
+        per_unit,
+        label,
+    };
+    let mut figures = vec![
+        TimeFigure {
+            stem: "altitude",
+            title: "Altitude (paper Fig. 2)".into(),
+            panels: vec![panel("alt_m", 1e3, "altitude (km)")],
+            legend: SeriesLabelPosition::LowerRight,
+            data: &d,
+        },
+        TimeFigure {
+            stem: "velocity",
+            title: "Inertial velocity (paper Fig. 3)".into(),
+            panels: vec![panel("v_inertial_mps", 1.0, "inertial velocity (m/s)")],
+            legend: SeriesLabelPosition::LowerRight,
+            data: &d,
+        },
+        TimeFigure {
+            stem: "flight_path_angle",
+            title: "Inertial flight-path angle (paper Fig. 4)".into(),
+            panels: vec![panel(
+                "gamma_inertial_deg",
+                1.0,
+                "inertial flight-path angle (deg)",
+            )],
+            legend: SeriesLabelPosition::UpperRight,
+            data: &d,
+        },
+        TimeFigure {
+            stem: "loads",
+            title: "Dynamic pressure, Mach number and axial acceleration".into(),
+            panels: vec![
+                panel("qbar_pa", 1e3, "dynamic pressure (kPa)"),
+                panel("mach", 1.0, "Mach number (-)"),
+                panel("axial_accel_g", 1.0, "axial acceleration (g0)"),
+            ],
+            legend: SeriesLabelPosition::UpperRight,
+            data: &d,
+        },
+    ];
+    if d.six_dof {
+        figures.push(TimeFigure {
+            stem: "attitude",
+            title: "Angle of attack and TVC deflections (6DOF)".into(),
+            panels: vec![
+                panel("alpha_deg", 1.0, "angle of attack (deg)"),
+                panel("tvc_pitch_deg", 1.0, "TVC pitch deflection (deg)"),
+                panel("tvc_yaw_deg", 1.0, "TVC yaw deflection (deg)"),
+            ],
+            legend: SeriesLabelPosition::LowerMiddle,
+            data: &d,
+        });
+    }
+    let mut written = Vec::new();
+    for f in &figures {
+        written.extend(super::write_figure(dir, f)?);
+    }
+    written.extend(super::write_figure(dir, &GroundTrack { data: &d })?);
+    Ok(written)
+}
