@@ -67,17 +67,8 @@ enum Command {
         /// Explicit changes, comma-separated.
         #[arg(long, allow_hyphen_values = true)]
         values: Option<String>,
-        /// Re-target each case with the mission's [targeting] problem (or --free / --goal)
-        /// after flying it as given: sweep.csv gets the re-targeting's status, flights, the
-        /// free parameters' changes from nominal and the re-targeted insertion.
-        #[arg(long)]
-        retarget: bool,
-        /// With --retarget: free parameters in place of [targeting]'s (as in `lvs target`).
-        #[arg(long, requires = "retarget")]
-        free: Option<String>,
-        /// With --retarget: goals in place of [targeting]'s (as in `lvs target`).
-        #[arg(long, allow_hyphen_values = true, requires = "retarget")]
-        goal: Option<String>,
+        #[command(flatten)]
+        retarget: commands::study::RetargetFlags,
         #[command(flatten)]
         study: commands::study::StudyFlags,
     },
@@ -92,6 +83,8 @@ enum Command {
         /// Seed: sample i's draws depend on (seed, i) alone.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        #[command(flatten)]
+        retarget: commands::study::RetargetFlags,
         #[command(flatten)]
         study: commands::study::StudyFlags,
     },
@@ -206,8 +199,6 @@ fn main() -> ExitCode {
             steps,
             values,
             retarget,
-            free,
-            goal,
             study,
         } => commands::sweep::run(commands::sweep::SweepArgs {
             mission: mission.as_deref(),
@@ -217,18 +208,16 @@ fn main() -> ExitCode {
             to,
             steps,
             values: values.as_deref(),
-            retarget: retarget.then_some(commands::sweep::RetargetArgs {
-                free: free.as_deref(),
-                goals: goal.as_deref(),
-            }),
+            retarget: &retarget,
             study: &study,
         }),
         Command::Mc {
             mission,
             samples,
             seed,
+            retarget,
             study,
-        } => commands::mc::run(mission.as_deref(), samples, seed, &study),
+        } => commands::mc::run(mission.as_deref(), samples, seed, &retarget, &study),
         Command::Target {
             mission,
             free,

@@ -145,3 +145,41 @@ fn free_and_goal_need_retarget() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--retarget"));
     assert!(!cwd.join("lvs-output").exists());
 }
+
+#[test]
+fn a_retargeted_monte_carlo_reports_the_payload_each_sample_needs() {
+    let cwd = temp_dir("retarget-mc");
+    let o = lvs_in(
+        &cwd,
+        &[
+            "mc",
+            &mission(),
+            "--samples",
+            "3",
+            "--seed",
+            "2",
+            "--retarget",
+            "--free",
+            SIX_FREE,
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(cwd.join("lvs-output/mc.csv")).unwrap();
+    let rows = rows(&csv);
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        assert_eq!(row["retarget_status"], "met", "{row:?}");
+        assert!((number(row, "retargeted_alt_m") - 741_300.0).abs() <= 10.0);
+        assert!(number(row, "change_vehicle.payload.mass_kg").abs() < 30.0);
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(cwd.join("lvs-output/mc_summary.json")).unwrap(),
+    )
+    .unwrap();
+    let r = &summary["retarget"];
+    assert_eq!(r["fraction_met"], 1.0);
+    assert_eq!(
+        r["changes_over_met"]["change_vehicle.payload.mass_kg"]["count"],
+        3
+    );
+}

@@ -6,7 +6,7 @@
 use crate::cases::Case;
 use crate::executor::{case_document, case_record, invalid, CaseRunner};
 use crate::problem::TargetingProblem;
-use crate::record::{csv_row, num, CaseRecord, InsertionRecord, INSERTION_COLUMNS, SWEEP_COLUMNS};
+use crate::record::{csv_row, num, CaseRecord, InsertionRecord, INSERTION_COLUMNS};
 use crate::targeting::TargetingError;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
@@ -191,12 +191,12 @@ impl CaseRunner for Retarget<'_> {
     }
 }
 
-/// Header of a re-targeted `sweep.csv`: the open-loop columns of [`SWEEP_COLUMNS`], then
-/// `retarget_status`, `retarget_flights`, one `change_<key path>` column per free
-/// parameter (its change from the nominal, in the field's unit), the re-targeted insertion
-/// as `retargeted_<column>` and `retarget_reason`.
-pub fn retarget_columns(problem: &TargetingProblem) -> String {
-    let mut h = format!("{SWEEP_COLUMNS},retarget_status,retarget_flights");
+/// The columns a re-targeted study adds after `base` (the open-loop header of `sweep.csv`
+/// or `mc.csv`): `retarget_status`, `retarget_flights`, one `change_<key path>` column per
+/// free parameter (its change from the nominal, in the field's unit), the re-targeted
+/// insertion as `retargeted_<column>` and `retarget_reason`.
+pub fn retarget_columns(base: &str, problem: &TargetingProblem) -> String {
+    let mut h = format!("{base},retarget_status,retarget_flights");
     for f in &problem.free {
         h.push_str(&format!(",change_{}", f.path));
     }
@@ -207,11 +207,10 @@ pub fn retarget_columns(problem: &TargetingProblem) -> String {
     h
 }
 
-/// One row of a re-targeted `sweep.csv` (empty fields where there is no value).
-pub fn retarget_row(r: &RetargetRecord, nominal: Option<&InsertionRecord>) -> String {
-    let t = &r.retargeted;
-    let mut row = csv_row(&r.open_loop, nominal);
-    row.push_str(&format!(",{},{}", t.status.name(), t.flights));
+/// The cells a re-targeted row adds after its open-loop row (empty where there is no
+/// value), each with its leading comma.
+pub fn retarget_cells(t: &Retargeted) -> String {
+    let mut row = format!(",{},{}", t.status.name(), t.flights);
     for c in &t.changes {
         row.push(',');
         row.push_str(&num(*c));
@@ -227,4 +226,9 @@ pub fn retarget_row(r: &RetargetRecord, nominal: Option<&InsertionRecord>) -> St
     }
     row.push_str(&format!(",\"{}\"", t.reason.replace('"', "'")));
     row
+}
+
+/// One row of a re-targeted `sweep.csv`.
+pub fn retarget_row(r: &RetargetRecord, nominal: Option<&InsertionRecord>) -> String {
+    csv_row(&r.open_loop, nominal) + &retarget_cells(&r.retargeted)
 }

@@ -1,19 +1,27 @@
 //! `lvs mc`: Monte Carlo dispersions from the mission's `[dispersions]`; writes `mc.csv`
 //! (one row per sample, sample 0 the nominal) and `mc_summary.json`.
 
-use super::study::{StudyFlags, StudyTable};
+use super::study::{RetargetFlags, StudyFlags, StudyTable};
 use crate::output::write_atomically;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::params::Distribution;
+use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{mc_columns, mc_row, INSERTION_COLUMNS};
+use lv_sens::retarget::{retarget_cells, retarget_columns, Retarget};
 use lv_sens::MonteCarlo;
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::Path;
 
-pub fn run(path: Option<&Path>, samples: usize, seed: u64, flags: &StudyFlags) -> Result<()> {
+pub fn run(
+    path: Option<&Path>,
+    samples: usize,
+    seed: u64,
+    retarget: &RetargetFlags,
+    flags: &StudyFlags,
+) -> Result<()> {
     let (doc, options) = flags.prepare(path)?;
     let mission = doc.build()?;
     if mission.dispersions.is_empty() {
@@ -32,17 +40,42 @@ pub fn run(path: Option<&Path>, samples: usize, seed: u64, flags: &StudyFlags) -
         samples,
     };
     let n_params = study.dispersions.len();
-    let run = flags.study(
-        &doc,
-        options,
-        "mc.csv",
-        mc_columns(&study.dispersions),
-        format!("mc {study:?}"),
-    );
-    let outcome = run.execute(&study, |r, nominal| mc_row(r, nominal, n_params))?;
+    let problem = retarget.problem(&doc, options.dof)?;
+    let outcome = match &problem {
+        None => flags
+            .study(
+                &doc,
+                options,
+                "mc.csv",
+                mc_columns(&study.dispersions),
+                format!("mc {study:?}"),
+            )
+            .execute(&study, |r, nominal| mc_row(r, nominal, n_params))?,
+        Some(p) => {
+            let mut out = io::stdout().lock();
+            writeln!(out, "each sample re-targeted after its open-loop flight;")?;
+            super::target::print_problem(&mut out, p)?;
+            writeln!(out)?;
+            out.flush()?;
+            flags
+                .study(
+                    &doc,
+                    options,
+                    "mc.csv",
+                    retarget_columns(&mc_columns(&study.dispersions), p),
+                    format!("mc {study:?} retarget {p:?}"),
+                )
+                .execute_with(&study, &Retarget { problem: p }, |r, nominal| {
+                    mc_row(&r.open_loop, nominal, n_params) + &retarget_cells(&r.retargeted)
+                })?
+        }
+    };
     let table = StudyTable::read(&outcome.path)?;
     let dof_name = if flags.dof == 3 { "3dof" } else { "6dof" };
-    let summary = summarize(&table, &study, &mission.name, dof_name)?;
+    let mut summary = summarize(&table, &study, &mission.name, dof_name)?;
+    if let Some(p) = &problem {
+        summary["retarget"] = summarize_retarget(&table, p)?;
+    }
     let summary_path = flags.out.join("mc_summary.json");
     write_atomically(&summary_path, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
@@ -99,6 +132,45 @@ fn statistics(values: &[f64]) -> Value {
         "p99": percentile(0.99),
         "max": sorted[n - 1],
     })
+}
+
+/// The re-targeting over the samples: status counts, the fraction met, and the statistics
+/// of each free parameter's change and of the re-targeted insertion over the samples met.
+fn summarize_retarget(t: &StudyTable, p: &TargetingProblem) -> Result<Value> {
+    let status = t.texts("retarget_status")?;
+    let met: Vec<bool> = status.iter().map(|s| *s == "met").collect();
+    let over_met = |name: &str| -> Result<Vec<f64>> {
+        Ok(t.numbers(name)?
+            .into_iter()
+            .zip(&met)
+            .skip(1)
+            .filter(|(_, m)| **m)
+            .filter_map(|(v, _)| v)
+            .collect())
+    };
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in status.iter().skip(1) {
+        *counts.entry(s).or_default() += 1;
+    }
+    let samples = status.len().saturating_sub(1);
+    let mut changes = Map::new();
+    for f in &p.free {
+        let column = format!("change_{}", f.path);
+        changes.insert(column.clone(), statistics(&over_met(&column)?));
+    }
+    let mut insertion = Map::new();
+    for c in INSERTION_COLUMNS {
+        let column = format!("retargeted_{c}");
+        insertion.insert(column.clone(), statistics(&over_met(&column)?));
+    }
+    Ok(json!({
+        "free": p.free.iter().map(|f| f.path.to_string()).collect::<Vec<_>>(),
+        "status_counts": counts,
+        "fraction_met": if samples == 0 { 0.0 } else { met.iter().skip(1).filter(|m| **m).count() as f64 / samples as f64 },
+        "flights": statistics(&over_met("retarget_flights")?),
+        "changes_over_met": changes,
+        "insertion_over_met": insertion,
+    }))
 }
 
 fn summarize(t: &StudyTable, study: &MonteCarlo, mission: &str, dof: &str) -> Result<Value> {
@@ -169,6 +241,20 @@ fn summarize(t: &StudyTable, study: &MonteCarlo, mission: &str, dof: &str) -> Re
     }))
 }
 
+/// One line of statistics: name (in `width` columns), count, mean, std, p01, p99.
+fn print_statistics(out: &mut dyn Write, name: &str, e: &Value, width: usize) -> io::Result<()> {
+    let f = |k: &str| e[k].as_f64().map_or("-".to_string(), |v| format!("{v:.6}"));
+    writeln!(
+        out,
+        "{name:<width$} {:>8} {:>14} {:>12} {:>14} {:>14}",
+        e["count"].to_string(),
+        f("mean"),
+        f("std"),
+        f("p01"),
+        f("p99")
+    )
+}
+
 fn print_summary(out: &mut dyn Write, s: &Value) -> io::Result<()> {
     writeln!(
         out,
@@ -188,18 +274,20 @@ fn print_summary(out: &mut dyn Write, s: &Value) -> io::Result<()> {
         .iter()
         .chain(&["d_alt_m", "d_v_mps", "d_incl_deg"])
     {
-        let e = &q[*name];
-        let f = |k: &str| e[k].as_f64().map_or("-".to_string(), |v| format!("{v:.6}"));
+        print_statistics(out, name, &q[*name], 22)?;
+    }
+    let r = &s["retarget"];
+    if !r.is_null() {
         writeln!(
             out,
-            "{:<22} {:>8} {:>14} {:>12} {:>14} {:>14}",
-            name,
-            e["count"],
-            f("mean"),
-            f("std"),
-            f("p01"),
-            f("p99")
+            "\nre-targeted: {:.1} % of the samples met every goal ({} flights per sample on average); over those:",
+            100.0 * r["fraction_met"].as_f64().unwrap_or(0.0),
+            r["flights"]["mean"].as_f64().map_or("-".into(), |v| format!("{v:.1}"))
         )?;
+        let groups = [&r["changes_over_met"], &r["insertion_over_met"]];
+        for (name, e) in groups.iter().filter_map(|g| g.as_object()).flatten() {
+            print_statistics(out, name, e, 48)?;
+        }
     }
     Ok(())
 }

@@ -13,6 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use lv_core::dynamics::Dof;
 use lv_core::mission::MissionDocument;
 use lv_sens::monte_carlo::fnv1a64;
+use lv_sens::problem::{Overrides, TargetingProblem};
 use lv_sens::record::{CaseRecord, InsertionRecord};
 use lv_sens::{
     run_case, run_cases_with, Case, CaseRunner, CaseSource, ExecutorOptions, FlightHook, Hooks,
@@ -47,6 +48,40 @@ pub struct StudyFlags {
     /// Also draw the study's figures (SVG and PNG) into the output folder, as `lvs plot`.
     #[arg(long)]
     pub plot: bool,
+}
+
+/// `--retarget` and its lists, shared by `lvs sweep` and `lvs mc`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RetargetFlags {
+    /// Re-target each case with the mission's [targeting] problem (or --free / --goal)
+    /// after flying it as given: the CSV gets the re-targeting's status, flights, the free
+    /// parameters' changes from nominal and the re-targeted insertion.
+    #[arg(long)]
+    pub retarget: bool,
+    /// With --retarget: free parameters in place of [targeting]'s (as in `lvs target`).
+    #[arg(long, requires = "retarget")]
+    pub free: Option<String>,
+    /// With --retarget: goals in place of [targeting]'s (as in `lvs target`).
+    #[arg(long, allow_hyphen_values = true, requires = "retarget")]
+    pub goal: Option<String>,
+}
+
+impl RetargetFlags {
+    /// The targeting problem each case is re-targeted with, when `--retarget` is given.
+    pub fn problem(&self, doc: &MissionDocument, dof: Dof) -> Result<Option<TargetingProblem>> {
+        if !self.retarget {
+            return Ok(None);
+        }
+        let overrides = Overrides {
+            free: self.free.as_deref().map(super::target::parse_free),
+            goals: self
+                .goal
+                .as_deref()
+                .map(super::target::parse_goals)
+                .transpose()?,
+        };
+        Ok(Some(TargetingProblem::from_document(doc, &overrides, dof)?))
+    }
 }
 
 impl StudyFlags {

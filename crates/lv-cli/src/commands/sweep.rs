@@ -1,12 +1,12 @@
 //! `lvs sweep`: one-at-a-time sensitivity study.
 
-use super::study::{StudyFlags, StudyTable};
-use super::target::{parse_free, parse_goals, print_problem};
+use super::study::{RetargetFlags, StudyFlags, StudyTable};
+use super::target::print_problem;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::params::{NamedParam, Parameter};
 use lv_sens::cases::{linspace, oat_cases};
-use lv_sens::problem::{Overrides, TargetingProblem};
+use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{csv_row, SWEEP_COLUMNS};
 use lv_sens::retarget::{retarget_columns, retarget_row, Retarget};
 use std::io::{self, Write};
@@ -22,14 +22,8 @@ pub struct SweepArgs<'a> {
     pub steps: Option<usize>,
     pub values: Option<&'a str>,
     /// `--retarget`, with its `--free` / `--goal`.
-    pub retarget: Option<RetargetArgs<'a>>,
+    pub retarget: &'a RetargetFlags,
     pub study: &'a StudyFlags,
-}
-
-/// `--retarget`'s lists in place of the mission's `[targeting]` ones.
-pub struct RetargetArgs<'a> {
-    pub free: Option<&'a str>,
-    pub goals: Option<&'a str>,
 }
 
 pub fn run(a: SweepArgs) -> Result<()> {
@@ -93,7 +87,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     }
     let cases = oat_cases(&sweeps);
     let mut out = io::stdout().lock();
-    let outcome = match &a.retarget {
+    let outcome = match a.retarget.problem(&doc, options.dof)? {
         None => a
             .study
             .study(
@@ -104,12 +98,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 format!("sweep {cases:?}"),
             )
             .execute(&cases, csv_row)?,
-        Some(r) => {
-            let overrides = Overrides {
-                free: r.free.map(parse_free),
-                goals: r.goals.map(parse_goals).transpose()?,
-            };
-            let problem = TargetingProblem::from_document(&doc, &overrides, options.dof)?;
+        Some(problem) => {
             writeln!(out, "each case re-targeted after its open-loop flight;")?;
             print_problem(&mut out, &problem)?;
             writeln!(out)?;
@@ -118,7 +107,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
                 &doc,
                 options,
                 "sweep.csv",
-                retarget_columns(&problem),
+                retarget_columns(SWEEP_COLUMNS, &problem),
                 format!("sweep {cases:?} retarget {problem:?}"),
             );
             let outcome =
