@@ -98,20 +98,21 @@ fn a_run_plots_its_figures_with_the_csv_series_and_the_same_bytes_again() {
     ] {
         check_figure(&dir, stem, size);
     }
-    // The altitude figure's stage-1 line (black) is trajectory.csv's stage-1 rows.
+    // The altitude figure's stage-1 burn line (black) is trajectory.csv's stage-1 rows
+    // with thrust.
     let mut reader = csv::Reader::from_path(dir.join("trajectory.csv")).unwrap();
     let headers = reader.headers().unwrap().clone();
     let at = |name: &str| headers.iter().position(|h| h == name).unwrap();
-    let (t, stage, alt) = (at("t_s"), at("stage"), at("alt_m"));
+    let (t, stage, alt, thrust) = (at("t_s"), at("stage"), at("alt_m"), at("thrust_n"));
     let stage1: Vec<(f64, f64)> = reader
         .records()
         .map(|r| r.unwrap())
-        .filter(|r| &r[stage] == "1")
+        .filter(|r| &r[stage] == "1" && r[thrust].parse::<f64>().unwrap() > 0.0)
         .map(|r| (r[t].parse().unwrap(), r[alt].parse::<f64>().unwrap() / 1e3))
         .collect();
     let svg = std::fs::read_to_string(dir.join("altitude.svg")).unwrap();
     let lines = polylines(&svg, "#000000");
-    assert_eq!(lines.len(), 1, "one stage-1 line");
+    assert_eq!(lines.len(), 1, "one stage-1 burn line");
     let misfit = affine_misfit(&stage1, &lines[0]);
     assert!(
         misfit <= 1.0,

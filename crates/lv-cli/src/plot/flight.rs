@@ -46,6 +46,7 @@ impl FlightData {
             "tvc_yaw_deg",
             "lat_deg",
             "lon_deg",
+            "thrust_n",
         ] {
             let values = table.numbers(name)?;
             columns.insert(
@@ -97,34 +98,82 @@ impl FlightData {
         s
     }
 
-    /// `(x, y)` of each row of `stage`, `y` divided by `per_unit`.
-    pub fn series(&self, x: &[f64], column: &str, per_unit: f64, stage: i64) -> Vec<(f64, f64)> {
+    /// The rows of `stage` as `(x, y)` points, `y` divided by `per_unit`, in runs of
+    /// powered flight (thrust > 0: `true`) and coast; each run after the first begins with
+    /// the last point of the one before, so that the line is unbroken.
+    pub fn runs(
+        &self,
+        x: &[f64],
+        column: &str,
+        per_unit: f64,
+        stage: i64,
+    ) -> Vec<(bool, Vec<(f64, f64)>)> {
         let y = &self.columns[column];
-        (0..self.t_s.len())
-            .filter(|&i| self.stage[i] == stage && x[i].is_finite() && y[i].is_finite())
-            .map(|i| (x[i], y[i] / per_unit))
-            .collect()
+        let thrust = &self.columns["thrust_n"];
+        let mut runs: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+        for i in 0..self.t_s.len() {
+            if self.stage[i] != stage || !(x[i].is_finite() && y[i].is_finite()) {
+                continue;
+            }
+            let p = (x[i], y[i] / per_unit);
+            let powered = thrust[i] > 0.0;
+            match runs.last_mut() {
+                Some((kind, points)) if *kind == powered => points.push(p),
+                last => {
+                    let joint = last.and_then(|(_, points)| points.last().copied());
+                    runs.push((powered, joint.into_iter().chain([p]).collect()));
+                }
+            }
+        }
+        runs
     }
 }
 
-/// Draws one stage's line (one polyline, in the file's row order) with a few markers, and
-/// its legend entry.
+/// Colour of unpowered flight (every stage's coast), drawn as a wide pale band.
+const COAST: RGBColor = RGBColor(195, 195, 195);
+
+/// Draws one stage's line: its powered runs in the stage's colour with a few markers (one
+/// polyline each, in the file's row order), its coasts as a pale band; and the legend
+/// entries (the coast's once per chart, tracked by `coast_labelled`).
 fn stage_series<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     k: usize,
     stage: i64,
-    points: &[(f64, f64)],
+    runs: &[(bool, Vec<(f64, f64)>)],
+    coast_labelled: &mut bool,
 ) -> Drawn {
-    let series = chart
-        .draw_series(LineSeries::new(
-            points.iter().copied(),
-            colour(k).stroke_width(2),
-        ))
-        .map_err(text)?;
-    add_legend(series, k, format!("stage {stage}"));
-    let every = (points.len() / MARKERS_PER_STAGE).max(1);
-    let marks: Vec<(f64, f64)> = points.iter().step_by(every).copied().collect();
-    draw_markers(chart, k, &marks)
+    let mut labelled = false;
+    for (powered, points) in runs {
+        if !*powered {
+            let series = chart
+                .draw_series(LineSeries::new(
+                    points.iter().copied(),
+                    COAST.stroke_width(4),
+                ))
+                .map_err(text)?;
+            if !*coast_labelled {
+                series.label("coast (no thrust)").legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], COAST.stroke_width(4))
+                });
+                *coast_labelled = true;
+            }
+            continue;
+        }
+        let series = chart
+            .draw_series(LineSeries::new(
+                points.iter().copied(),
+                colour(k).stroke_width(2),
+            ))
+            .map_err(text)?;
+        if !labelled {
+            add_legend(series, k, format!("stage {stage} burn"));
+            labelled = true;
+        }
+        let every = (points.len() / MARKERS_PER_STAGE).max(1);
+        let marks: Vec<(f64, f64)> = points.iter().step_by(every).copied().collect();
+        draw_markers(chart, k, &marks)?;
+    }
+    Ok(())
 }
 
 /// One panel of a time figure: a trajectory column against time.
@@ -198,9 +247,10 @@ impl Figure for TimeFigure<'_> {
                     ))
                     .map_err(text)?;
             }
+            let mut coast_labelled = false;
             for (k, stage) in d.stages().into_iter().enumerate() {
-                let points = d.series(&d.t_s, panel.column, panel.per_unit, stage);
-                stage_series(&mut chart, k, stage, &points)?;
+                let runs = d.runs(&d.t_s, panel.column, panel.per_unit, stage);
+                stage_series(&mut chart, k, stage, &runs, &mut coast_labelled)?;
             }
             if first {
                 draw_legend(&mut chart, self.legend.clone())?;
@@ -249,9 +299,10 @@ impl Figure for GroundTrack<'_> {
             .light_line_style(TRANSPARENT)
             .draw()
             .map_err(text)?;
+        let mut coast_labelled = false;
         for (k, stage) in d.stages().into_iter().enumerate() {
-            let points = d.series(lon, "lat_deg", 1.0, stage);
-            stage_series(&mut chart, k, stage, &points)?;
+            let runs = d.runs(lon, "lat_deg", 1.0, stage);
+            stage_series(&mut chart, k, stage, &runs, &mut coast_labelled)?;
         }
         let ends = [(0, "lift-off"), (lon.len().saturating_sub(1), "end")];
         for (i, name) in ends {
