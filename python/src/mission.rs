@@ -5,7 +5,7 @@ use crate::errors::{from_mission, lvs_error, mission_error};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::mission::{FileSource, MissionDocument};
-use lv_core::params::{field_unit, Parameter};
+use lv_core::params::Parameter;
 use lv_sens::flight_output::{summary_json, trajectory_numbers, TRAJECTORY_NUMBERS};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -132,27 +132,24 @@ impl Mission {
     fn params(
         &self,
     ) -> PyResult<Vec<(String, String, f64, String, String, f64, f64, usize, String)>> {
-        let m = self.doc.build().map_err(from_mission)?;
-        m.sensitivity
-            .iter()
-            .map(|r| {
-                let p = Parameter::Named(r.param);
-                let key = p.key_path(&self.doc.value).map_err(lvs_error)?;
-                let nominal = p.nominal(&self.doc.value).map_err(lvs_error)?;
-                let key = key.to_string();
-                Ok((
+        let params = self.doc.named_params().map_err(from_mission)?;
+        Ok(params
+            .into_iter()
+            .map(|p| {
+                let r = p.range;
+                (
                     r.param.name().to_string(),
-                    key.clone(),
-                    nominal,
-                    field_unit(&key).to_string(),
+                    p.key_path.to_string(),
+                    p.nominal,
+                    p.field_unit(),
                     r.param.unit().to_string(),
                     r.from,
                     r.to,
                     r.steps,
                     r.param.description().to_string(),
-                ))
+                )
             })
-            .collect()
+            .collect())
     }
 
     /// The numeric value of a field by key path (`vehicle.payload.mass_kg`) or of a named

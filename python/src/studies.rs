@@ -8,7 +8,7 @@ use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases, Case, CaseSource};
 use lv_sens::record::{csv_row, mc_columns, mc_row, InsertionRecord, INSERTION_COLUMNS};
 use lv_sens::record::{CaseRecord, SWEEP_COLUMNS};
-use lv_sens::{run_case, run_cases, ExecutorOptions, Hooks, MonteCarlo};
+use lv_sens::{run_cases, run_cases_against_nominal, ExecutorOptions, Hooks, MonteCarlo, OpenLoop};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -46,19 +46,20 @@ fn run_to_text<S: CaseSource>(
     let doc = &mission.doc;
     py.allow_threads(|| {
         let mut text = header.map(|h| h + "\n").unwrap_or_default();
-        let mut nominal = if first > 0 {
-            run_case(doc, &source.case(0), options.dof).insertion
-        } else {
-            None
-        };
-        run_cases(doc, source, first, options, Hooks::default(), |r| {
-            if r.index == 0 {
-                nominal = r.insertion;
-            }
-            text.push_str(&row(r, nominal.as_ref()));
-            text.push('\n');
-            Ok(())
-        })
+        let hooks = Hooks::default();
+        run_cases_against_nominal(
+            doc,
+            source,
+            first,
+            options,
+            &OpenLoop,
+            hooks,
+            |r, nominal| {
+                text.push_str(&row(r, nominal));
+                text.push('\n');
+                Ok(())
+            },
+        )
         .map_err(lvs_error)?;
         Ok(text)
     })

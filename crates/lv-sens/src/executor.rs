@@ -3,7 +3,7 @@
 //! is the same bytes whatever the thread count. No trajectory is kept beyond its case.
 
 use crate::cases::{Case, CaseSource};
-use crate::record::CaseRecord;
+use crate::record::{CaseRecord, InsertionRecord};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::MissionDocument;
@@ -170,6 +170,32 @@ pub fn run_cases<S: CaseSource + ?Sized>(
     sink: impl FnMut(&CaseRecord) -> io::Result<()>,
 ) -> Result<(), ExecutorError> {
     run_cases_with(doc, source, first, options, &OpenLoop, hooks, sink)
+}
+
+/// [`run_cases_with`], handing `sink` each record together with the nominal's insertion,
+/// which a row's deltas are measured from: case 0's own, or, when the run starts after it
+/// (`first` > 0, a resumed study or a chunk), case 0 flown once here first.
+pub fn run_cases_against_nominal<S: CaseSource + ?Sized, R: CaseRunner>(
+    doc: &MissionDocument,
+    source: &S,
+    first: usize,
+    options: ExecutorOptions,
+    runner: &R,
+    hooks: Hooks,
+    mut sink: impl FnMut(&R::Record, Option<&InsertionRecord>) -> io::Result<()>,
+) -> Result<(), ExecutorError> {
+    let mut nominal = if first > 0 {
+        run_case(doc, &source.case(0), options.dof).insertion
+    } else {
+        None
+    };
+    run_cases_with(doc, source, first, options, runner, hooks, |r| {
+        let case = r.as_ref();
+        if case.index == 0 {
+            nominal = case.insertion;
+        }
+        sink(r, nominal.as_ref())
+    })
 }
 
 /// [`run_cases`] with each case run by `runner`: the same order, streaming and

@@ -28,8 +28,8 @@ pub mod targeting;
 
 pub use cases::{oat_cases, Case, CaseSource};
 pub use executor::{
-    run_case, run_cases, run_cases_with, CaseRunner, ExecutorError, ExecutorOptions, FlightHook,
-    Hooks, OpenLoop,
+    run_case, run_cases, run_cases_against_nominal, run_cases_with, CaseRunner, ExecutorError,
+    ExecutorOptions, FlightHook, Hooks, OpenLoop,
 };
 pub use monte_carlo::MonteCarlo;
 pub use problem::{GoalQuantity, Overrides, TargetingProblem};

@@ -151,6 +151,24 @@ pub struct GoalSpec {
     pub tolerance: f64,
 }
 
+impl GoalSpec {
+    /// The wanted value and tolerance for reports: `741300 ± 10`.
+    pub fn wanted(&self) -> String {
+        format!(
+            "{} ± {}",
+            short_number(self.value),
+            short_number(self.tolerance)
+        )
+    }
+}
+
+/// `alt_m = 741300 ± 10`.
+impl std::fmt::Display for GoalSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}", self.quantity.name(), self.wanted())
+    }
+}
+
 /// A goal as asked for, before checking: `alt_m=741300+-50` on the command line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalRequest {
@@ -450,12 +468,12 @@ impl TargetingProblem {
         self.solve_observed(doc, |_| {})
     }
 
-    /// [`TargetingProblem::solve`], handing each flight to `observe` as it is flown (the
-    /// first is `doc` as given, when its free values are within their bounds).
+    /// [`TargetingProblem::solve`], handing each flight to `observe` once it is evaluated
+    /// (the first is `doc` as given, when its free values are within their bounds).
     pub fn solve_observed(
         &self,
         doc: &MissionDocument,
-        mut observe: impl FnMut(&Flight),
+        mut observe: impl FnMut(Flight),
     ) -> Result<Targeted, NotTargeted> {
         let mut evaluations = Vec::new();
         let mut free = Vec::with_capacity(self.free.len());
@@ -490,22 +508,23 @@ impl TargetingProblem {
             let d = self.with_values(doc, x)?;
             let m = d.build().map_err(|e| e.to_string())?;
             let f = fly(&m, FlightOptions { dof: self.dof });
-            observe(&f);
             evaluations.push(Evaluation {
                 x: x.to_vec(),
                 insertion: InsertionRecord::from_flight(&f),
             });
-            let i = f.insertion.as_ref().ok_or_else(|| {
-                format!(
+            let residuals = match f.insertion.as_ref() {
+                Some(i) => Ok(self
+                    .goals
+                    .iter()
+                    .map(|g| g.quantity.measure(i) - g.value)
+                    .collect()),
+                None => Err(format!(
                     "the flight ended without insertion (status {})",
                     f.status.name()
-                )
-            })?;
-            Ok(self
-                .goals
-                .iter()
-                .map(|g| g.quantity.measure(i) - g.value)
-                .collect())
+                )),
+            };
+            observe(f);
+            residuals
         });
         match result {
             Ok(solution) => {
@@ -566,11 +585,10 @@ impl Targeted {
         let values = insertion_values(&self.insertion);
         for g in &problem.goals {
             lines.push(format!(
-                "{NOTE_WORD}   {} = {} (goal {} ± {})",
+                "{NOTE_WORD}   {} = {} (goal {})",
                 g.quantity.name(),
                 short_number(values(g.quantity)),
-                short_number(g.value),
-                short_number(g.tolerance)
+                g.wanted()
             ));
         }
         let targeting = KeyPath::parse("targeting").expect("a valid key path");

@@ -109,8 +109,8 @@ impl CaseRunner for Retarget<'_> {
             Ok(dv) => dv,
             Err(record) => return (not_run(*record), None),
         };
-        let target = match d.build() {
-            Ok(m) => m.target,
+        let mission = match d.build() {
+            Ok(m) => m,
             Err(e) => return (not_run(invalid(case, e.to_string())), None),
         };
         // The search's first flight is the case as given when its free values are within
@@ -123,17 +123,12 @@ impl CaseRunner for Retarget<'_> {
         let mut first: Option<Flight> = None;
         let result = problem.solve_observed(&d, |f| {
             if first.is_none() && starts_as_given {
-                first = Some(f.clone());
+                first = Some(f);
             }
         });
-        let open_loop_flight = match first {
-            Some(f) => f,
-            None => {
-                let m = d.build().expect("built above");
-                fly(&m, FlightOptions { dof: problem.dof })
-            }
-        };
-        let open_loop = case_record(case, values, &open_loop_flight, target);
+        let open_loop_flight =
+            first.unwrap_or_else(|| fly(&mission, FlightOptions { dof: problem.dof }));
+        let open_loop = case_record(case, values, &open_loop_flight, mission.target);
         let nominal: Vec<f64> = problem.free.iter().map(|f| f.start).collect();
         let changes = |x: &[f64]| x.iter().zip(&nominal).map(|(v, s)| v - s).collect();
         let retargeted = match result {

@@ -3,7 +3,7 @@
 use anyhow::Result;
 use lv_core::dynamics::Dof;
 use lv_core::mission::Mission;
-use lv_sens::problem::{short_number, Overrides, TargetingProblem};
+use lv_sens::problem::{Overrides, TargetingProblem};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -144,18 +144,7 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         )?;
     }
     if let Some(p) = &targeting {
-        let goals: Vec<String> = p
-            .goals
-            .iter()
-            .map(|g| {
-                format!(
-                    "{} = {} ± {}",
-                    g.quantity.name(),
-                    short_number(g.value),
-                    short_number(g.tolerance)
-                )
-            })
-            .collect();
+        let goals: Vec<String> = p.goals.iter().map(|g| g.to_string()).collect();
         writeln!(
             out,
             "targeting (lvs target, lvs sweep --retarget): free {}; goals {}; at most {} flights",

@@ -1,30 +1,26 @@
 //! `lvs params`: the named parameters of a mission.
 
 use anyhow::Result;
-use lv_core::params::{field_unit, Parameter};
 use std::io::{self, Write};
 use std::path::Path;
 
 pub fn run(path: Option<&Path>) -> Result<()> {
-    let doc = super::load_document(path)?;
-    let mission = doc.build()?;
+    let params = super::load_document(path)?.named_params()?;
     let mut out = io::stdout().lock();
     writeln!(
         out,
         "{:<16} {:<36} {:>10} {:<5} {:>16} {:>6}  meaning",
         "name", "field (key path)", "nominal", "unit", "default range", "points"
     )?;
-    for range in &mission.sensitivity {
-        let p = Parameter::Named(range.param);
-        let key = p.key_path(&doc.value)?;
-        let nominal = p.nominal(&doc.value)?;
+    for p in &params {
+        let range = &p.range;
         writeln!(
             out,
             "{:<16} {:<36} {:>10} {:<5} {:>16} {:>6}  {}",
             range.param.name(),
-            key.to_string(),
-            nominal,
-            field_unit(&key.to_string()),
+            p.key_path.to_string(),
+            p.nominal,
+            p.field_unit(),
             format!("{} .. {} {}", range.from, range.to, range.param.unit()),
             range.steps,
             range.param.description()

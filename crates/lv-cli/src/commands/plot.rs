@@ -214,12 +214,7 @@ fn sweep_section(dir: &Path) -> Result<String> {
     let curves = plot::study::sweep_curves(&dir.join("sweep.csv"))?;
     let mut h = String::from("<h2>One-at-a-time sweep</h2>\n<table>\n<tr><th>parameter</th><th>cases with insertion</th><th>change range</th><th>Δ altitude range (km)</th></tr>\n");
     for c in &curves {
-        let lo = c.points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-        let hi = c
-            .points
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = c.altitude_range();
         let (x0, x1) = (
             c.points.first().map_or(f64::NAN, |p| p.0),
             c.points.last().map_or(f64::NAN, |p| p.0),

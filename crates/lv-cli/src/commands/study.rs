@@ -16,7 +16,7 @@ use lv_sens::monte_carlo::fnv1a64;
 use lv_sens::problem::{Overrides, TargetingProblem};
 use lv_sens::record::{CaseRecord, InsertionRecord};
 use lv_sens::{
-    run_case, run_cases_with, Case, CaseRunner, CaseSource, ExecutorOptions, FlightHook, Hooks,
+    run_cases_against_nominal, Case, CaseRunner, CaseSource, ExecutorOptions, FlightHook, Hooks,
     OpenLoop,
 };
 use std::fs::OpenOptions;
@@ -212,12 +212,6 @@ impl Study<'_> {
                 .open(&partial)
                 .with_context(|| format!("opening {}", partial.display()))?,
         );
-        // The deltas need the nominal's insertion even when its row was written before.
-        let mut nominal = if done > 0 {
-            run_case(self.doc, &source.case(0), self.options.dof).insertion
-        } else {
-            None
-        };
         let progress = progress_bar(total as u64, done as u64);
         let tick = || progress.inc(1);
         let write_trajectory = |case: &Case, flight: &lv_core::flight::Flight| -> io::Result<()> {
@@ -237,14 +231,19 @@ impl Study<'_> {
                 .map(|_| &write_trajectory as &FlightHook),
             on_case_done: Some(&tick),
         };
-        run_cases_with(self.doc, source, done, self.options, runner, hooks, |r| {
-            let case = r.as_ref();
-            if case.index == 0 {
-                nominal = case.insertion;
-            }
-            writeln!(file, "{}", row(r, nominal.as_ref()))?;
-            file.flush()
-        })
+        // The deltas need the nominal's insertion even when its row was written before.
+        run_cases_against_nominal(
+            self.doc,
+            source,
+            done,
+            self.options,
+            runner,
+            hooks,
+            |r, nominal| {
+                writeln!(file, "{}", row(r, nominal))?;
+                file.flush()
+            },
+        )
         .with_context(|| format!("writing {}", partial.display()))?;
         progress.finish_and_clear();
         let file = file.into_inner().map_err(|e| e.into_error())?;

@@ -5,9 +5,7 @@ use crate::output::write_atomically;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
-use lv_sens::problem::{
-    insertion_values, short_number, GoalRequest, NotTargeted, Overrides, TargetingProblem,
-};
+use lv_sens::problem::{insertion_values, GoalRequest, NotTargeted, Overrides, TargetingProblem};
 use lv_sens::targeting::{Iteration, TargetingError};
 use std::io::{self, Write};
 use std::path::Path;
@@ -112,11 +110,10 @@ pub fn run(a: TargetArgs) -> Result<()> {
             for g in &problem.goals {
                 writeln!(
                     out,
-                    "  {:<22} {:>16.6}  goal {} ± {}",
+                    "  {:<22} {:>16.6}  goal {}",
                     g.quantity.name(),
                     values(g.quantity),
-                    short_number(g.value),
-                    short_number(g.tolerance)
+                    g.wanted()
                 )?;
             }
             match a.out {
@@ -178,13 +175,7 @@ pub fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()
     }
     writeln!(out, "goals:")?;
     for g in &p.goals {
-        writeln!(
-            out,
-            "  {} = {} ± {}",
-            g.quantity.name(),
-            short_number(g.value),
-            short_number(g.tolerance)
-        )?;
+        writeln!(out, "  {g}")?;
     }
     writeln!(
         out,

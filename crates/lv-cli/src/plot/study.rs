@@ -9,6 +9,7 @@ use crate::commands::study::StudyTable;
 use anyhow::Result;
 use lv_core::mission::Target;
 use lv_core::params::{field_unit, Parameter};
+use lv_sens::problem::short_number;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -22,6 +23,15 @@ pub struct SweepCurve {
     pub unit: String,
     /// The points.
     pub points: Vec<(f64, f64)>,
+}
+
+impl SweepCurve {
+    /// The lowest and highest insertion-altitude change, km, the nominal's zero included.
+    pub fn altitude_range(&self) -> (f64, f64) {
+        self.points
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)))
+    }
 }
 
 /// The curves of `sweep.csv`, in the file's order of parameters.
@@ -162,8 +172,7 @@ impl Tornado<'_> {
             .iter()
             .filter(|c| !c.points.is_empty())
             .map(|c| {
-                let lo = c.points.iter().map(|p| p.1).fold(0.0_f64, f64::min);
-                let hi = c.points.iter().map(|p| p.1).fold(0.0_f64, f64::max);
+                let (lo, hi) = c.altitude_range();
                 (c.param.clone(), lo, hi)
             })
             .collect();
@@ -310,12 +319,6 @@ impl Samples {
     }
 }
 
-/// A limit for a caption: at most 4 significant digits.
-fn short(v: f64) -> String {
-    let s = format!("{v:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
 /// Equal bins of `values`: (lower edge, upper edge, count).
 pub fn histogram(values: &[f64], bins: usize) -> Vec<(f64, f64, usize)> {
     let r = padded_range(values.iter().copied(), 1e-9);
@@ -402,7 +405,7 @@ impl Figure for McHistograms<'_> {
                 .filter(|(value, d)| {
                     !(x_range.contains(&(value - d)) || x_range.contains(&(value + d)))
                 })
-                .map(|(_, d)| vec![format!("limits ±{} beyond the range", short(d))])
+                .map(|(_, d)| vec![format!("limits ±{} beyond the range", short_number(d))])
                 .unwrap_or_default();
             let mut chart = ChartBuilder::on(area)
                 .caption(outside.join(""), ("sans-serif", 14))

@@ -98,6 +98,24 @@ pub struct MissionDocument {
     tables: TableCache,
 }
 
+/// A named parameter of a mission, as listed for the user.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedParamListing {
+    /// The parameter and its default range of changes (in the parameter's unit).
+    pub range: SweepRange,
+    /// The field it changes.
+    pub key_path: KeyPath,
+    /// That field's value in the mission, in the field's unit.
+    pub nominal: f64,
+}
+
+impl NamedParamListing {
+    /// The unit of the field (not of a change: an Isp's field is in s, its change in %).
+    pub fn field_unit(&self) -> String {
+        crate::params::field_unit(&self.key_path.to_string()).to_string()
+    }
+}
+
 /// What the tables of a document and its clones have read.
 #[derive(Debug, Default)]
 struct Tables {
@@ -194,6 +212,25 @@ impl MissionDocument {
     /// Checks everything and builds the runtime models.
     pub fn build(&self) -> Result<Mission, MissionError> {
         build::build(&self.config()?, self)
+    }
+
+    /// The mission's named sensitivity parameters as `lvs params` lists them: each one's
+    /// default range, the field it changes and that field's value here.
+    pub fn named_params(&self) -> Result<Vec<NamedParamListing>, MissionError> {
+        self.build()?
+            .sensitivity
+            .into_iter()
+            .map(|range| {
+                let p = Parameter::Named(range.param);
+                let key_path = p.key_path(&self.value).map_err(|e| self.key_error(e))?;
+                let nominal = p.nominal(&self.value).map_err(|e| self.key_error(e))?;
+                Ok(NamedParamListing {
+                    range,
+                    key_path,
+                    nominal,
+                })
+            })
+            .collect()
     }
 
     /// Applies a parameter change (from nominal, in the parameter's unit) and returns the
