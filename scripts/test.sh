@@ -5,6 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 echo "== Rust: unit, integration (tests/), CLI and doc tests =="
+if command -v chromium > /dev/null || [ -n "${LVS_CHROMIUM:-}" ]; then
+    echo "(report.html is checked in headless Chromium: ${LVS_CHROMIUM:-$(command -v chromium)})"
+else
+    echo "(no chromium: the browser check of report.html is skipped; apt-get install chromium)"
+fi
 cargo test --workspace --exclude lvs-python
 
 echo "== Python: build the wheel with maturin into a fresh virtual environment =="
@@ -19,7 +24,10 @@ rm -rf target/wheels
     --interpreter "$VENV/bin/python"
 WHEEL=$(ls target/wheels/lvs-*.whl)
 "$VENV/bin/python" -m pip install --quiet --force-reinstall "$WHEEL[test]"
-# The Python results are compared with the CLI's files: the binary the Rust tests built.
-export LVS_BIN="$PWD/target/debug/lvs"
+# The Python results are compared with the CLI's files: the binary the Rust tests built,
+# in cargo's target folder (CARGO_TARGET_DIR when set).
+TARGET_DIR=$(cargo metadata --format-version 1 --no-deps \
+    | "$PYTHON" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+export LVS_BIN="$TARGET_DIR/debug/lvs"
 # Run from the tests folder so that `import lvs` finds the installed wheel, not the source.
 (cd python/tests && "../../$VENV/bin/python" -m pytest -W error -q .)

@@ -19,6 +19,7 @@ fn mission_with(changes: &[(&str, &str)]) -> Mission {
 fn context<'a>(
     m: &'a Mission,
     g: &'a Guidance,
+    ignition_s: &'a [f64],
     dof: Dof,
     bottom: usize,
     active: Option<usize>,
@@ -33,7 +34,7 @@ fn context<'a>(
         active,
         bottom == 0,
         false,
-        clock_ignition_s(m),
+        ignition_s,
     )
 }
 
@@ -79,7 +80,16 @@ fn val_jacobi_integral_is_conserved_in_a_j2_coast() {
     // ½|v|² + V − ½|ω × r|² is constant (the Coriolis force does no work).
     let m = mission_with(&[("model = \"us1976\"", "model = \"none\"")]);
     let g = Guidance::new(&m);
-    let ctx = context(&m, &g, Dof::Three, 3, None, &GuidanceMode::GravityTurn);
+    let ignition_s = clock_ignition_s(&m);
+    let ctx = context(
+        &m,
+        &g,
+        &ignition_s,
+        Dof::Three,
+        3,
+        None,
+        &GuidanceMode::GravityTurn,
+    );
     let x0 = orbit_state(&m);
     let period = std::f64::consts::TAU
         * (RigidBodyState::unpack(&x0).r_ecef.norm().powi(3) / 3.986_004_418e14).sqrt();
@@ -100,7 +110,16 @@ fn val_jacobi_integral_is_conserved_in_a_j2_coast() {
 fn val_rk4_error_falls_sixteenfold_when_the_step_halves() {
     let m = mission_with(&[("model = \"us1976\"", "model = \"none\"")]);
     let g = Guidance::new(&m);
-    let ctx = context(&m, &g, Dof::Three, 3, None, &GuidanceMode::GravityTurn);
+    let ignition_s = clock_ignition_s(&m);
+    let ctx = context(
+        &m,
+        &g,
+        &ignition_s,
+        Dof::Three,
+        3,
+        None,
+        &GuidanceMode::GravityTurn,
+    );
     let x0 = orbit_state(&m);
     let run = |h: f64| RigidBodyState::unpack(&propagate(&ctx, x0, 2000.0, h)).r_ecef;
     let (a, b, c) = (run(40.0), run(20.0), run(10.0));
@@ -119,7 +138,16 @@ fn val_torque_free_body_conserves_angular_momentum_and_energy() {
         ("rcs_torque_max_nm = 50.0", "rcs_torque_max_nm = 0.0"),
     ]);
     let g = Guidance::new(&m);
-    let ctx = context(&m, &g, Dof::Six, 3, None, &GuidanceMode::GravityTurn);
+    let ignition_s = clock_ignition_s(&m);
+    let ctx = context(
+        &m,
+        &g,
+        &ignition_s,
+        Dof::Six,
+        3,
+        None,
+        &GuidanceMode::GravityTurn,
+    );
     let mut s = RigidBodyState::unpack(&orbit_state(&m));
     s.w_body_rad_s = Vector3::new(0.3, 0.5, -0.2);
     let x0 = s.pack();
@@ -166,7 +194,8 @@ fn val_vacuum_burn_without_gravity_gives_the_tsiolkovsky_delta_v() {
         q_body_from_eci: q0
             * lv_core::frames::quat_from_dcm(&m.earth_rotation.dcm_ecef_from_eci(0.0)),
     };
-    let ctx = context(&m, &g, Dof::Three, 0, Some(0), &mode);
+    let ignition_s = clock_ignition_s(&m);
+    let ctx = context(&m, &g, &ignition_s, Dof::Three, 0, Some(0), &mode);
     let x0 = RigidBodyState {
         r_ecef: r0,
         v_ecef: Vector3::zeros(),

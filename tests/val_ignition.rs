@@ -71,10 +71,10 @@ fn the_apogee_rule_at_the_nominal_offset_flies_the_nominal() {
     assert!((tc - ta).abs() < 1e-6, "{tc} vs {ta}");
     let (ic, ia) = (clock.insertion.unwrap(), apogee.insertion.unwrap());
     assert!(
-        (ic.alt_m - ia.alt_m).abs() < 1.0,
+        (ic.alt_geodetic_m - ia.alt_geodetic_m).abs() < 1.0,
         "{} vs {}",
-        ic.alt_m,
-        ia.alt_m
+        ic.alt_geodetic_m,
+        ia.alt_geodetic_m
     );
     assert!((ic.v_inertial_mps - ia.v_inertial_mps).abs() < 1e-3);
 }
@@ -90,7 +90,7 @@ fn coast_apogee_alt_m(f: &Flight) -> f64 {
 #[test]
 fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apogee() {
     let p = Parameter::Named(NamedParam::Stage1Isp);
-    let offset = -110.06323952140879;
+    let offset = -116.47632615220003;
     let mu = lv_core::frames::wgs84::GM_M3_S2;
     for apogee_rule in [false, true] {
         let nominal = flight(&document(apogee_rule), Dof::Three);
@@ -110,12 +110,12 @@ fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apoge
                 let t_nom = event_time(&nominal, "stage4_ignition");
                 assert_eq!(t_ign < t_nom, delta < 0.0, "{t_ign} vs {t_nom}");
             } else {
-                assert_eq!(t_ign, 504.61666184495255);
+                assert_eq!(t_ign, 500.5554670472699);
             }
             // Stage 4 starts 109 s before the coast apogee and climbs under power: on either
             // rule the insertion altitude moves with the coast apogee (within 25 %).
-            let d_insertion = changed.insertion.as_ref().unwrap().alt_m
-                - nominal.insertion.as_ref().unwrap().alt_m;
+            let d_insertion = changed.insertion.as_ref().unwrap().alt_geodetic_m
+                - nominal.insertion.as_ref().unwrap().alt_geodetic_m;
             let d_apogee = coast_apogee_alt_m(&changed) - coast_apogee_alt_m(&nominal);
             assert!(
                 (d_insertion / d_apogee - 1.0).abs() < 0.25,
@@ -143,8 +143,8 @@ fn ignition_rules_are_validated_with_their_key_paths() {
     let base = lv_core::mission::DEFAULT_MISSION_TOML;
     let cases = [
         (
-            "trigger = \"clock\"\ntime_s = 504.61666184495255",
-            "trigger = \"apogee\"\ntime_s = 504.61666184495255",
+            "trigger = \"clock\"\ntime_s = 500.5554670472699",
+            "trigger = \"apogee\"\ntime_s = 500.5554670472699",
             None,
         ),
         (
@@ -158,7 +158,7 @@ fn ignition_rules_are_validated_with_their_key_paths() {
             Some("flight.ignition[0].trigger"),
         ),
         (
-            "apogee_offset_s = -110.06323952140879",
+            "apogee_offset_s = -116.47632615220003",
             "apogee_offset_s = -1000.0",
             None,
         ),

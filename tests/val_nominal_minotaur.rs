@@ -1,5 +1,5 @@
 //! The Minotaur-I reference mission flown by lvs against the paper's target (Section 3):
-//! 741.3 km, 7482.2 m/s, flight-path angle 0, inclination 98.3°. The paper's own tool
+//! a 741.3 km circular orbit (mean altitude, above the equatorial radius), 7482.2 m/s, flight-path angle 0, inclination 98.3°. The paper's own tool
 //! reached 741.5 km, 7496 m/s and 0.015° (its Table 3).
 
 use lv_core::dynamics::Dof;
@@ -20,15 +20,16 @@ fn val_nominal_6dof_reaches_the_target_orbit() {
     let t = m.target.unwrap();
     println!(
         "6DOF insertion: {:.3} km, {:.2} m/s, gamma {:.4} deg, i {:.4} deg",
-        i.alt_m / 1e3,
+        i.alt_geodetic_m / 1e3,
         i.v_inertial_mps,
         i.gamma_inertial_rad.to_degrees(),
         i.elements.inclination_rad.to_degrees()
     );
+    // The target's altitude is the orbit's (above the equatorial radius).
     assert!(
-        (i.alt_m - t.altitude_m).abs() < 1_000.0,
-        "altitude {}",
-        i.alt_m
+        (i.elements.mean_altitude_m() - t.mean_altitude_m).abs() < 1_000.0,
+        "mean altitude {}",
+        i.elements.mean_altitude_m()
     );
     assert!(
         (i.v_inertial_mps - t.velocity_mps).abs() < 15.0,
@@ -57,19 +58,19 @@ fn val_3dof_and_6dof_nominal_trajectories_agree() {
     let at = |f: &Flight, name: &str| f.events.iter().find(|e| e.name == name).unwrap().clone();
     let (b3, b6) = (at(&f3, "stage1_burnout"), at(&f6, "stage1_burnout"));
     assert!(
-        (b3.alt_m - b6.alt_m).abs() < 500.0,
+        (b3.alt_geodetic_m - b6.alt_geodetic_m).abs() < 500.0,
         "{} vs {}",
-        b3.alt_m,
-        b6.alt_m
+        b3.alt_geodetic_m,
+        b6.alt_geodetic_m
     );
     assert!((b3.v_inertial_mps - b6.v_inertial_mps).abs() < 10.0);
     let (i3, i6) = (f3.insertion.unwrap(), f6.insertion.unwrap());
     println!(
         "3DOF - 6DOF at insertion: {:.2} km, {:.1} m/s",
-        (i3.alt_m - i6.alt_m) / 1e3,
+        (i3.alt_geodetic_m - i6.alt_geodetic_m) / 1e3,
         i3.v_inertial_mps - i6.v_inertial_mps
     );
-    assert!((i3.alt_m - i6.alt_m).abs() < 15_000.0);
+    assert!((i3.alt_geodetic_m - i6.alt_geodetic_m).abs() < 15_000.0);
     assert!((i3.v_inertial_mps - i6.v_inertial_mps).abs() < 40.0);
 }
 
@@ -92,10 +93,10 @@ fn val_rk4_and_the_adaptive_method_agree_on_insertion() {
     let (ia, ir) = (fa.insertion.unwrap(), fr.insertion.unwrap());
     println!(
         "RK4 - adaptive at insertion: {:.1} m, {:.3} m/s",
-        ir.alt_m - ia.alt_m,
+        ir.alt_geodetic_m - ia.alt_geodetic_m,
         ir.v_inertial_mps - ia.v_inertial_mps
     );
-    assert!((ir.alt_m - ia.alt_m).abs() < 100.0);
+    assert!((ir.alt_geodetic_m - ia.alt_geodetic_m).abs() < 100.0);
     assert!((ir.v_inertial_mps - ia.v_inertial_mps).abs() < 0.5);
 }
 
@@ -120,9 +121,9 @@ fn the_variable_mass_terms_change_the_nominal_little() {
     let without = f.insertion.unwrap();
     println!(
         "variable-mass terms: {:.1} m, {:.3} m/s",
-        with.alt_m - without.alt_m,
+        with.alt_geodetic_m - without.alt_geodetic_m,
         with.v_inertial_mps - without.v_inertial_mps
     );
-    assert!((with.alt_m - without.alt_m).abs() < 1_000.0);
+    assert!((with.alt_geodetic_m - without.alt_geodetic_m).abs() < 1_000.0);
     assert!((with.v_inertial_mps - without.v_inertial_mps).abs() < 5.0);
 }

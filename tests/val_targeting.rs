@@ -1,6 +1,6 @@
 //! The targeting solver on the real problem: the Minotaur-I mission with its stage-4
 //! ignition 5 s late and its stage-4 attitude 1° low is brought back to the target
-//! insertion altitude and a zero inertial flight-path angle by changing those two values.
+//! mean orbit altitude and a zero inertial flight-path angle by changing those two values.
 
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
@@ -23,7 +23,7 @@ fn value(doc: &MissionDocument, path: &str) -> f64 {
 fn val_solver_retargets_a_detuned_minotaur_upper_stage() {
     let nominal = MissionDocument::default_mission().unwrap();
     let (t0, o0) = (value(&nominal, IGNITION), value(&nominal, OFFSET));
-    let target_alt_m = nominal.build().unwrap().target.unwrap().altitude_m;
+    let target_alt_m = nominal.build().unwrap().target.unwrap().mean_altitude_m;
     let free = [
         FreeParameter {
             name: IGNITION.into(),
@@ -42,7 +42,7 @@ fn val_solver_retargets_a_detuned_minotaur_upper_stage() {
     ];
     let goals = [
         Goal {
-            name: "alt_m".into(),
+            name: "mean_alt_m".into(),
             tolerance: 100.0,
         },
         Goal {
@@ -60,7 +60,7 @@ fn val_solver_retargets_a_detuned_minotaur_upper_stage() {
         let f = fly(&m, FlightOptions { dof: Dof::Six });
         let i = f.insertion.ok_or_else(|| f.status.name().to_string())?;
         Ok(vec![
-            i.alt_m - target_alt_m,
+            i.elements.mean_altitude_m() - target_alt_m,
             i.gamma_inertial_rad.to_degrees(),
         ])
     })
@@ -109,16 +109,16 @@ fn val_the_nominal_mission_is_what_targeting_makes_from_a_detuned_start() {
     }
     let problem = TargetingProblem::from_document(&doc, &Overrides::default(), Dof::Six).unwrap();
     let targeted = problem.solve(&doc).unwrap();
-    // The start is far off: pitch-over end 4 s late and stage-4 ignition 6 s early.
+    // The start is far off: stage-3 final pitch 2.1° high and stage-4 ignition 1.6 s early.
     let first = &targeted.solution.iterations[0];
     assert!(first.worst_ratio > 100.0, "{:?}", first.residuals);
     let i = targeted.insertion;
     println!(
-        "{} flights: alt {} m, gamma {} deg, ecc {}, i {} deg",
-        targeted.solution.evaluations, i.alt_m, i.gamma_inertial_deg, i.ecc, i.inclination_deg
+        "{} flights: mean alt {} m, gamma {} deg, ecc {}, i {} deg",
+        targeted.solution.evaluations, i.mean_alt_m, i.gamma_inertial_deg, i.ecc, i.inclination_deg
     );
     assert!(targeted.solution.evaluations < 30);
-    assert!((i.alt_m - 741_300.0).abs() <= 100.0);
+    assert!((i.mean_alt_m - 741_300.0).abs() <= 100.0);
     assert!(i.gamma_inertial_deg.abs() <= 0.01);
     assert!(i.ecc < 0.001);
     assert!((i.inclination_deg - 98.3).abs() <= 0.01);

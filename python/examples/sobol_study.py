@@ -32,7 +32,7 @@ def main(n: int) -> None:
     t0 = time.perf_counter()
     y = lvs.evaluate(mission, problem["names"], x)
     seconds = time.perf_counter() - t0
-    alt_km = y[:, lvs.INSERTION_COLUMNS.index("alt_m")] / 1e3
+    alt_km = y[:, lvs.INSERTION_COLUMNS.index("alt_geodetic_m")] / 1e3
     if not np.isfinite(alt_km).all():
         raise SystemExit(f"{np.isnan(alt_km).sum()} cases did not reach insertion")
     s = sobol_analyze.analyze(problem, alt_km, calc_second_order=False, seed=1)

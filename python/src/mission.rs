@@ -191,9 +191,26 @@ impl Mission {
         Self::checked(doc)
     }
 
-    /// The mission as TOML: the source text with any changed values in place.
-    fn to_toml(&self) -> PyResult<String> {
-        self.doc.to_toml_text(&[], None).map_err(from_mission)
+    /// The mission as TOML: the source text with any changed values in place. With
+    /// `path`, it is also written there, its table paths made relative to that folder
+    /// (and the embedded mission's tables written beside it), so that it flies from there;
+    /// the text returned is the one written.
+    #[pyo3(signature = (path = None))]
+    fn to_toml(&self, path: Option<PathBuf>) -> PyResult<String> {
+        use lv_sens::mission_file::{prepare, write_atomically, WriteMissionError};
+        let fail = |e: WriteMissionError| match e {
+            WriteMissionError::Mission(m) => from_mission(m),
+            other => lvs_error(other),
+        };
+        match path {
+            None => self.doc.to_toml_text(&[], None).map_err(from_mission),
+            Some(path) => {
+                let (moved, _) = prepare(&self.doc, &path).map_err(fail)?;
+                let text = moved.to_toml_text(&[], None).map_err(from_mission)?;
+                write_atomically(&path, &text).map_err(fail)?;
+                Ok(text)
+            }
+        }
     }
 
     /// Flies the mission (GIL released): see `lvs.Mission.run`.

@@ -23,7 +23,9 @@ def test_a_flight_is_the_cli_run(tmp_path, lvs_cli, mission):
     pdt.assert_frame_equal(flight.to_pandas(), cli, check_exact=True, check_dtype=False)
     assert flight.status == "orbit"
     assert flight.insertion is not None
-    assert abs(flight.insertion["alt_m"] - 741_300.0) < 10.0
+    # The goal of the nominal's targeting, and the orbit's mean altitude.
+    assert abs(flight.insertion["radial_alt_m"] - 741_300.0) < 10.0
+    assert abs(flight.insertion["mean_alt_m"] - 741_300.0) < 100.0
     assert [e["name"] for e in flight.events][0] == "liftoff"
 
 

@@ -21,7 +21,7 @@ def test_the_trajectory_figure_plots_the_flight_by_stage(tmp_path, mission):
     assert len(alt_lines) == len(stages)
     on = flight.trajectory["stage"] == stages[0]
     np.testing.assert_array_equal(alt_lines[0].get_xdata(), flight.trajectory["t_s"][on])
-    np.testing.assert_array_equal(alt_lines[0].get_ydata(), flight.trajectory["alt_m"][on] / 1e3)
+    np.testing.assert_array_equal(alt_lines[0].get_ydata(), flight.trajectory["alt_geodetic_m"][on] / 1e3)
     assert "(km)" in fig.axes[0].get_ylabel()
     fig.savefig(tmp_path / "trajectory.png")
     assert (tmp_path / "trajectory.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -33,5 +33,5 @@ def test_the_sweep_figure_has_one_panel_per_parameter(mission):
     visible = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in visible] == ["stage4_isp"]
     line = visible[0].get_lines()[0]
-    np.testing.assert_array_equal(line.get_ydata(), table["d_alt_m"].to_numpy()[1:] / 1e3)
+    np.testing.assert_array_equal(line.get_ydata(), table["d_alt_geodetic_m"].to_numpy()[1:] / 1e3)
     assert visible[0].get_xlabel() == "change from nominal (%)"

@@ -19,7 +19,7 @@ def test_sobol_first_order_indices_rank_stage1_isp_above_stage4_isp(mission):
     }
     x = sobol_sample.sample(problem, 16, calc_second_order=False, seed=5)
     y = lvs.evaluate(mission, problem["names"], x)
-    alt = y[:, lvs.INSERTION_COLUMNS.index("alt_m")]
+    alt = y[:, lvs.INSERTION_COLUMNS.index("alt_geodetic_m")]
     assert np.isfinite(alt).all(), "every case of the box reaches insertion"
     s = sobol_analyze.analyze(problem, alt, calc_second_order=False, seed=5)
     s1 = dict(zip(problem["names"], s["S1"]))

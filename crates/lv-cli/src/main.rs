@@ -1,15 +1,15 @@
 //! `lvs`: launch-vehicle trajectory and sensitivity analysis.
 //!
-//! Exit codes: 0 success (also when stdout is closed early, e.g. `| head`), 2 bad input
-//! (mission file, arguments), 1 any other failure.
+//! Exit codes: see [`error`] (0 done, 1 a goal not met, 2 bad input, 3 a flight that ended
+//! early, 4 any other failure).
 
 mod commands;
+mod error;
 mod output;
 mod plot;
 
 use clap::{Parser, Subcommand};
-use lv_core::MissionError;
-use std::io;
+pub use error::BadInput;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -17,7 +17,8 @@ use std::process::ExitCode;
 #[command(
     name = "lvs",
     version,
-    about = "Launch-vehicle trajectory and sensitivity analysis"
+    about = "Launch-vehicle trajectory and sensitivity analysis",
+    after_help = error::EXIT_CODES_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -28,6 +29,7 @@ struct Cli {
 enum Command {
     /// Fly a mission (the embedded Minotaur-I mission when none is given) and write
     /// trajectory.csv and summary.json.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Run {
         /// Mission TOML file.
         mission: Option<PathBuf>,
@@ -46,6 +48,7 @@ enum Command {
         plot: bool,
     },
     /// One-at-a-time sensitivity sweep (the paper's Section 4): writes sweep.csv.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Sweep {
         /// Mission TOML file.
         mission: Option<PathBuf>,
@@ -74,6 +77,7 @@ enum Command {
     },
     /// Monte Carlo dispersions drawn from the mission's [dispersions]: writes mc.csv and
     /// mc_summary.json.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Mc {
         /// Mission TOML file.
         mission: Option<PathBuf>,
@@ -91,6 +95,7 @@ enum Command {
     /// Targeting: adjust free fields within the bounds of [targeting.bounds] until the
     /// insertion meets the goals (the mission's [targeting] when --free / --goal are not
     /// given), and write the tuned mission with --out.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Target {
         /// Mission TOML file.
         mission: Option<PathBuf>,
@@ -98,9 +103,10 @@ enum Command {
         /// bounds in [targeting.bounds].
         #[arg(long)]
         free: Option<String>,
-        /// Goals, comma-separated QUANTITY[=VALUE[+-TOL]]: alt_m, v_inertial_mps,
-        /// gamma_inertial_deg, inclination_deg, ecc, perigee_alt_m, apogee_alt_m (value
-        /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005).
+        /// Goals, comma-separated QUANTITY[=VALUE[+-TOL]]: alt_geodetic_m, radial_alt_m,
+        /// mean_alt_m, v_inertial_mps, gamma_inertial_deg, inclination_deg, ecc,
+        /// perigee_alt_m, apogee_alt_m (orbit altitudes above the equatorial radius; value
+        /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005, 100 m).
         #[arg(long, allow_hyphen_values = true)]
         goal: Option<String>,
         /// Write the tuned mission here (comments kept, tuned values marked).
@@ -115,6 +121,7 @@ enum Command {
     },
     /// Fly a verification suite and compare with its reference tools: `lvs verify nesc`
     /// (NASA's 6DOF check cases); writes nesc_comparison.csv.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Verify {
         /// The suite: `nesc`.
         suite: String,
@@ -124,6 +131,7 @@ enum Command {
     },
     /// Draw the figures (SVG and PNG) of a results folder: a flight's (trajectory.csv and
     /// summary.json), a sweep's (sweep.csv) and a Monte Carlo's (mc.csv).
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Plot {
         /// The folder `lvs run`, `lvs sweep` or `lvs mc` wrote.
         dir: PathBuf,
@@ -132,6 +140,7 @@ enum Command {
         mission: Option<PathBuf>,
     },
     /// Write DIR/report.html: the folder's tables and figures in one page that opens offline.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Report {
         /// The folder `lvs run`, `lvs sweep` or `lvs mc` wrote.
         dir: PathBuf,
@@ -140,21 +149,25 @@ enum Command {
         mission: Option<PathBuf>,
     },
     /// Report the Earth models at the launch site.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Site {
         /// Mission TOML file.
         mission: Option<PathBuf>,
     },
     /// Validate a mission and print its vehicle: masses, Δv budget, thrusts, estimates.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Check {
         /// Mission TOML file.
         mission: Option<PathBuf>,
     },
     /// List the named sensitivity parameters with nominal value, unit and range.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Params {
         /// Mission TOML file.
         mission: Option<PathBuf>,
     },
     /// Print the US Standard Atmosphere 1976 as CSV on stdout.
+    #[command(after_help = error::EXIT_CODES_HELP)]
     Atmosphere {
         /// First altitude, km.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -167,17 +180,6 @@ enum Command {
         step_km: f64,
     },
 }
-
-/// Input the user can fix: reported with exit code 2.
-#[derive(Debug)]
-pub struct BadInput(pub String);
-
-impl std::fmt::Display for BadInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-impl std::error::Error for BadInput {}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -244,22 +246,10 @@ fn main() -> ExitCode {
             step_km,
         } => commands::atmosphere::run(from_km, to_km, step_km),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            if e.chain()
-                .filter_map(|c| c.downcast_ref::<io::Error>())
-                .any(|io| io.kind() == io::ErrorKind::BrokenPipe)
-            {
-                return ExitCode::SUCCESS;
-            }
+    if let Err(e) = &result {
+        if !error::is_broken_pipe(e) {
             eprintln!("lvs: error: {e:#}");
-            if e.downcast_ref::<MissionError>().is_some() || e.downcast_ref::<BadInput>().is_some()
-            {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
         }
     }
+    error::exit_code(&result)
 }

@@ -209,7 +209,7 @@ fn flight_plan_out_of_order() {
     );
     rejects(
         "pitchover",
-        "end_s = 24.61087675023526",
+        "end_s = 28.0 ",
         "end_s = 6.0",
         "flight.pitchover.end_s",
     );

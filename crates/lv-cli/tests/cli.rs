@@ -161,7 +161,7 @@ fn run_flies_and_writes_whole_outputs() {
     let csv = std::fs::read_to_string(dir.join("o/trajectory.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.starts_with("t_s,phase,stage,lat_deg,lon_deg,alt_m,"),
+        header.starts_with("t_s,phase,stage,lat_deg,lon_deg,alt_geodetic_m,"),
         "{header}"
     );
     assert!(
@@ -174,7 +174,7 @@ fn run_flies_and_writes_whole_outputs() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("o/summary.json")).unwrap())
             .unwrap();
     assert_eq!(summary["dof"], "3dof");
-    assert!(summary["insertion"]["alt_m"].as_f64().unwrap() > 100e3);
+    assert!(summary["insertion"]["alt_geodetic_m"].as_f64().unwrap() > 100e3);
     // No temporary files are left behind.
     let names: Vec<String> = std::fs::read_dir(dir.join("o"))
         .unwrap()
@@ -222,7 +222,7 @@ fn run_set_changes_the_mission_and_rejects_nonsense() {
         String::from_utf8_lossy(&out.stderr)
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("stage 4: apogee -110.063 s"), "{stdout}");
+    assert!(stdout.contains("stage 4: apogee -116.476 s"), "{stdout}");
     for bad in [
         "nope=1",
         "glow",
@@ -274,7 +274,7 @@ fn sweep_writes_one_row_per_case_and_a_summary() {
     assert!(stdout.contains("stage4_isp"), "{stdout}");
     let csv = std::fs::read_to_string(dir.join("s/sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert!(lines[0].starts_with("case,param,delta,value,status,t_insertion_s,alt_m"));
+    assert!(lines[0].starts_with("case,param,delta,value,status,t_insertion_s,alt_geodetic_m"));
     assert_eq!(lines.len(), 5, "{csv}");
     assert!(lines[1].starts_with("0,nominal,0,"));
     assert!(lines[2].starts_with("1,stage4_isp,-4,"));

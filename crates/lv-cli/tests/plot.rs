@@ -103,7 +103,7 @@ fn a_run_plots_its_figures_with_the_csv_series_and_the_same_bytes_again() {
     let mut reader = csv::Reader::from_path(dir.join("trajectory.csv")).unwrap();
     let headers = reader.headers().unwrap().clone();
     let at = |name: &str| headers.iter().position(|h| h == name).unwrap();
-    let (t, stage, alt, thrust) = (at("t_s"), at("stage"), at("alt_m"), at("thrust_n"));
+    let (t, stage, alt, thrust) = (at("t_s"), at("stage"), at("alt_geodetic_m"), at("thrust_n"));
     let stage1: Vec<(f64, f64)> = reader
         .records()
         .map(|r| r.unwrap())
@@ -154,11 +154,22 @@ fn a_sweep_plots_fig5_and_a_tornado_from_its_rows() {
     let svg = check_figure(&dir, "sweep_altitude", (320, 340));
     check_figure(&dir, "sweep_tornado", (900, 176));
     let mut reader = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
+    let d_alt = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "d_alt_geodetic_m")
+        .unwrap();
     let rows: Vec<(f64, f64)> = reader
         .records()
         .map(|r| r.unwrap())
         .filter(|r| &r[1] == "stage1_isp")
-        .map(|r| (r[2].parse().unwrap(), r[13].parse::<f64>().unwrap() / 1e3))
+        .map(|r| {
+            (
+                r[2].parse().unwrap(),
+                r[d_alt].parse::<f64>().unwrap() / 1e3,
+            )
+        })
         .collect();
     let lines = polylines(&svg, "#000000");
     assert_eq!(lines.len(), 1);

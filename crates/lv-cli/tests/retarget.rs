@@ -69,7 +69,7 @@ fn a_four_per_cent_stage1_isp_error_is_retargeted_by_steering_and_payload() {
     assert_eq!(rows.len(), 3);
     for (row, sign) in rows[1..].iter().zip([-1.0, 1.0]) {
         // Open loop: the paper's kind of miss, tens of kilometres (Table 4's range).
-        let open_loop_miss = number(row, "d_alt_m");
+        let open_loop_miss = number(row, "d_alt_geodetic_m");
         assert!(
             open_loop_miss * sign > 50e3,
             "open-loop miss {open_loop_miss}"
@@ -77,7 +77,7 @@ fn a_four_per_cent_stage1_isp_error_is_retargeted_by_steering_and_payload() {
         // Re-targeted: the goals of the mission's [targeting.goals].
         assert_eq!(row["retarget_status"], "met", "{row:?}");
         assert!(number(row, "retarget_flights") <= 40.0);
-        assert!((number(row, "retargeted_alt_m") - 741_300.0).abs() <= 10.0);
+        assert!((number(row, "retargeted_radial_alt_m") - 741_300.0).abs() <= 10.0);
         assert!(number(row, "retargeted_gamma_inertial_deg").abs() <= 1e-3);
         assert!(number(row, "retargeted_ecc") < 1e-3);
         assert!((number(row, "retargeted_inclination_deg") - 98.3).abs() <= 1e-3);
@@ -123,8 +123,8 @@ fn a_case_the_free_parameters_cannot_save_is_not_met_with_its_best_point() {
     assert!(row["retarget_reason"].contains("goal "), "{row:?}");
     assert!(number(row, "retarget_flights") <= 40.0);
     // The best point is reported, and it is closer to the target than the open loop.
-    let best_miss = (number(row, "retargeted_alt_m") - 741_300.0).abs();
-    assert!(best_miss < number(row, "d_alt_m").abs(), "{row:?}");
+    let best_miss = (number(row, "retargeted_radial_alt_m") - 741_300.0).abs();
+    assert!(best_miss < number(row, "d_alt_geodetic_m").abs(), "{row:?}");
 }
 
 #[test]
@@ -169,7 +169,7 @@ fn a_retargeted_monte_carlo_reports_the_payload_each_sample_needs() {
     assert_eq!(rows.len(), 4);
     for row in &rows {
         assert_eq!(row["retarget_status"], "met", "{row:?}");
-        assert!((number(row, "retargeted_alt_m") - 741_300.0).abs() <= 10.0);
+        assert!((number(row, "retargeted_radial_alt_m") - 741_300.0).abs() <= 10.0);
         assert!(number(row, "change_vehicle.payload.mass_kg").abs() < 30.0);
     }
     let summary: serde_json::Value = serde_json::from_str(

@@ -58,7 +58,7 @@ fn monte_carlo_is_the_same_bytes_on_one_two_and_four_threads() {
     let summary: serde_json::Value = serde_json::from_str(&files[0].1).unwrap();
     assert_eq!(summary["samples"], 12);
     assert_eq!(summary["seed"], 11);
-    let alt = &summary["insertion"]["alt_m"];
+    let alt = &summary["insertion"]["alt_geodetic_m"];
     assert_eq!(alt["count"], 12);
     assert!(alt["p01"].as_f64().unwrap() <= alt["mean"].as_f64().unwrap());
     assert!(alt["std"].as_f64().unwrap() > 0.0);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{lvs_in, minotaur_mission as mission, missions_dir, temp_dir};
+use common::{lvs_in, minotaur_mission as mission, temp_dir};
 
 #[test]
 fn a_free_parameter_without_bounds_or_an_unknown_goal_is_bad_input() {
@@ -87,12 +87,14 @@ fn a_met_goal_writes_a_tuned_mission_that_flies_it() {
     let tuned = std::fs::read_to_string(cwd.join("tuned.toml")).unwrap();
     assert!(tuned.contains("# lvs-target: the free values below were found by `lvs target"));
     assert!(tuned.contains("# lvs target (from 98.30"), "{tuned}");
-    // The tuned file sits elsewhere than its tables: copy it beside them to fly it.
-    let beside = missions_dir().join(".target-test-tuned.toml");
-    std::fs::write(&beside, &tuned).unwrap();
-    let run = lvs_in(&cwd, &["run", beside.to_str().unwrap(), "--out", "run"]);
-    std::fs::remove_file(&beside).unwrap();
-    assert_eq!(run.status.code(), Some(0));
+    // The tuned file sits elsewhere than its tables and flies where it is written.
+    let run = lvs_in(&cwd, &["run", "tuned.toml", "--out", "run"]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(cwd.join("run/summary.json")).unwrap())
             .unwrap();

@@ -15,7 +15,7 @@ fn main() {
     for _ in 0..n {
         alt += fly(&m, FlightOptions { dof })
             .insertion
-            .map_or(0.0, |i| i.alt_m);
+            .map_or(0.0, |i| i.alt_geodetic_m);
     }
     println!("{}", alt / n as f64);
 }

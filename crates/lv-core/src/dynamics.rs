@@ -24,8 +24,6 @@ use nalgebra::SVector;
 pub const STATE_LEN: usize = 15;
 /// The state as the integrator sees it.
 pub type StateVector = SVector<f64, STATE_LEN>;
-/// Most stages a vehicle may have.
-pub const MAX_STAGES: usize = 8;
 
 /// Degrees of freedom of the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,8 +109,8 @@ pub struct PhaseContext<'a> {
     /// [`PhaseContext::new`]).
     pub fixed_mass: MassProperties,
     /// Ignition time of each stage, s (infinite while an event-triggered one has not
-    /// fired).
-    pub ignition_s: [f64; MAX_STAGES],
+    /// fired); one entry per stage.
+    pub ignition_s: &'a [f64],
 }
 
 impl<'a> PhaseContext<'a> {
@@ -128,7 +126,7 @@ impl<'a> PhaseContext<'a> {
         active_stage: Option<usize>,
         fairing_on: bool,
         on_pad: bool,
-        ignition_s: [f64; MAX_STAGES],
+        ignition_s: &'a [f64],
     ) -> Self {
         let v = &mission.vehicle;
         let mut parts = vec![v.payload];
@@ -137,11 +135,11 @@ impl<'a> PhaseContext<'a> {
                 parts.push(f.properties);
             }
         }
+        // Not burning in this phase: full if above the active stage.
+        let remaining = propellant_remaining(mission, ignition_s, 0.0);
         for (i, s) in v.stages.iter().enumerate().skip(bottom_stage) {
             if Some(i) != active_stage {
-                // Not burning in this phase: full if above the active stage.
-                let remaining = propellant_remaining(mission, &ignition_s, 0.0)[i];
-                parts.push(s.mass_properties(remaining));
+                parts.push(s.mass_properties(remaining[i]));
             }
         }
         Self {
@@ -191,30 +189,30 @@ pub struct Diagnostics {
     pub thrust_minus_weight_n: f64,
 }
 
-/// The ignition times known before flight: each clock ignition's time, s, and infinity for
-/// the event-triggered ones (and the unused entries).
-pub fn clock_ignition_s(mission: &Mission) -> [f64; MAX_STAGES] {
-    let mut out = [f64::INFINITY; MAX_STAGES];
-    for (o, t) in out.iter_mut().zip(mission.flight.clock_ignition_s()) {
-        *o = t.unwrap_or(f64::INFINITY);
-    }
-    out
+/// The ignition times known before flight, one per stage: each clock ignition's time, s,
+/// and infinity for the event-triggered ones.
+pub fn clock_ignition_s(mission: &Mission) -> Vec<f64> {
+    mission
+        .flight
+        .clock_ignition_s()
+        .into_iter()
+        .map(|t| t.unwrap_or(f64::INFINITY))
+        .collect()
 }
 
 /// Propellant remaining in each stage at `t_s`, kg, with stage i ignited at
-/// `ignition_s[i]` s (infinite: not yet).
-pub fn propellant_remaining(
-    mission: &Mission,
-    ignition_s: &[f64; MAX_STAGES],
-    t_s: f64,
-) -> [f64; MAX_STAGES] {
-    let mut out = [0.0; MAX_STAGES];
-    for (i, s) in mission.vehicle.stages.iter().enumerate() {
-        let since = t_s - ignition_s[i];
-        out[i] =
-            s.propulsion.propellant_mass_kg() - s.propulsion.propellant_burned_kg(since.max(0.0));
-    }
-    out
+/// `ignition_s[i]` s (infinite: not yet); one entry per stage.
+pub fn propellant_remaining(mission: &Mission, ignition_s: &[f64], t_s: f64) -> Vec<f64> {
+    mission
+        .vehicle
+        .stages
+        .iter()
+        .zip(ignition_s)
+        .map(|(s, t_ign)| {
+            let since = t_s - t_ign;
+            s.propulsion.propellant_mass_kg() - s.propulsion.propellant_burned_kg(since.max(0.0))
+        })
+        .collect()
 }
 
 /// Mass properties of the attached stack at `t_s`: only the active stage's propellant

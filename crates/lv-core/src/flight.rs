@@ -9,8 +9,9 @@
 use crate::dynamics::{derivative, Diagnostics, Dof, PhaseContext, RigidBodyState, StateVector};
 use crate::error::FlightError;
 use crate::frames::{
-    dcm_from_quat, dcm_ned_from_ecef, euler321_from_quat, flight_path_angle_rad, geodetic_to_ecef,
-    heading_rad, quat_from_dcm, quat_from_euler321, transport_rate_ned_rad_s, Euler321, Vector3,
+    dcm_from_quat, dcm_ned_from_ecef, ecef_to_geodetic, euler321_from_quat, flight_path_angle_rad,
+    geodetic_to_ecef, heading_rad, quat_from_dcm, quat_from_euler321, transport_rate_ned_rad_s,
+    Euler321, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::{dopri5_step_from, rk4_step_from};
@@ -60,7 +61,7 @@ pub struct FlightEvent {
     /// Mission time, s.
     pub t_s: f64,
     /// Geodetic altitude, m.
-    pub alt_m: f64,
+    pub alt_geodetic_m: f64,
     /// Earth-relative speed, m/s.
     pub v_rel_mps: f64,
     /// Inertial speed, m/s.
@@ -98,7 +99,9 @@ pub struct Insertion {
     /// Mission time, s.
     pub t_s: f64,
     /// Geodetic altitude, m.
-    pub alt_m: f64,
+    pub alt_geodetic_m: f64,
+    /// Radius less the WGS-84 equatorial radius, m.
+    pub radial_alt_m: f64,
     /// Inertial speed, m/s.
     pub v_inertial_mps: f64,
     /// Inertial flight-path angle, rad.
@@ -199,7 +202,7 @@ struct Simulation<'m> {
     /// The active stage has not burnt out yet.
     active_burning: bool,
     /// Ignition time of each stage, s (infinite until an event-triggered one fires).
-    ignition_s: [f64; crate::dynamics::MAX_STAGES],
+    ignition_s: Vec<f64>,
     /// The insertion's status while the flight coasts on to `flight.end_time_s`.
     insertion_status: Option<FlightStatus>,
 }
@@ -226,12 +229,7 @@ impl<'m> Simulation<'m> {
             schedule.push((t, Scheduled::End));
         }
         let ignition_s = crate::dynamics::clock_ignition_s(mission);
-        for (k, t) in ignition_s
-            .iter()
-            .enumerate()
-            .take(mission.vehicle.stages.len())
-            .skip(1)
-        {
+        for (k, t) in ignition_s.iter().enumerate().skip(1) {
             if t.is_finite() {
                 schedule.push((*t, Scheduled::Ignition(k)));
             }
@@ -302,7 +300,7 @@ impl<'m> Simulation<'m> {
             fairing_on: self.fairing_on,
             on_pad: self.on_pad,
             fixed_mass: self.fixed_mass,
-            ignition_s: self.ignition_s,
+            ignition_s: &self.ignition_s,
         }
     }
 
@@ -317,7 +315,7 @@ impl<'m> Simulation<'m> {
             self.active,
             self.fairing_on,
             self.on_pad,
-            self.ignition_s,
+            &self.ignition_s,
         )
         .fixed_mass;
     }
@@ -405,18 +403,31 @@ impl<'m> Simulation<'m> {
     fn run(&mut self) -> Result<(), FlightError> {
         let interval = self.mission.integrator.output_interval_s;
         let max_time = self.mission.integrator.max_time_s;
+        let max_steps = self.mission.integrator.max_steps;
         let mut outputs_done = 0_u64;
+        let mut steps = 0_u64;
         // Lift-off at t = 0 when the thrust already exceeds the weight.
         let (_, d0) = derivative(&self.context(), 0.0, &self.x)?;
         if self.on_pad && d0.thrust_minus_weight_n > 0.0 {
             self.on_pad = false;
             self.record_event("liftoff")?;
         }
-        self.record_row()?;
+        let mut current = derivative(&self.context(), self.t_s, &self.x)?;
+        self.rows.push(self.row_with(current.1));
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
-        let mut current = derivative(&self.context(), self.t_s, &self.x)?;
         while self.status.is_none() {
+            if steps >= max_steps {
+                self.status = Some(FlightStatus::Diverged {
+                    reason: format!(
+                        "took integrator.max_steps = {max_steps} steps by {} s, before the \
+                         flight ended",
+                        self.t_s
+                    ),
+                });
+                break;
+            }
+            steps += 1;
             let ctx = self.context();
             let (k1, d) = current;
             let coasting = d.thrust_n <= 0.0 && d.geodetic.alt_m > 120_000.0;
@@ -499,15 +510,11 @@ impl<'m> Simulation<'m> {
             self.adaptive_h = next_adaptive_h;
             self.t_s = lands_on.unwrap_or(self.t_s + h);
             self.x = x1;
-            self.track_extremes(&end.1);
-            if self.t_s == next_output {
-                let row = self.row_with(end.1);
-                self.rows.push(row);
+            self.track_extremes(&end.1, true);
+            let output_due = self.t_s == next_output;
+            if output_due {
                 outputs_done += 1;
                 next_output = outputs_done as f64 * interval;
-            }
-            if let Some(c) = fired {
-                self.apply_condition(c)?;
             }
             let due: Vec<Scheduled> = self
                 .schedule
@@ -516,19 +523,35 @@ impl<'m> Simulation<'m> {
                 .map(|e| e.1.clone())
                 .collect();
             self.schedule.retain(|e| e.0 > self.t_s);
-            let changed = fired.is_some() || !due.is_empty();
-            for s in due {
-                self.apply_scheduled(s)?;
-            }
-            // Events change the configuration (mass, thrust, law): derive again.
-            if changed {
-                self.refresh_fixed_mass();
-            }
-            current = if changed {
-                derivative(&self.context(), self.t_s, &self.x)?
+            if fired.is_none() && due.is_empty() {
+                if output_due {
+                    self.rows.push(self.row_with(end.1));
+                }
+                current = end;
             } else {
-                end
-            };
+                // The state arriving, under the configuration before the events.
+                let arriving = self.row_with(end.1);
+                let events_before = self.events.len();
+                if let Some(c) = fired {
+                    self.apply_condition(c)?;
+                }
+                for s in due {
+                    self.apply_scheduled(s)?;
+                }
+                // Events change the configuration (mass, thrust, law): derive again.
+                self.refresh_fixed_mass();
+                current = derivative(&self.context(), self.t_s, &self.x)?;
+                self.track_extremes(&current.1, false);
+                // An event time gets the row just after its events, preceded by the
+                // arriving row where the two differ (a step in mass or thrust).
+                if self.events.len() > events_before || output_due {
+                    let after = self.row_with(current.1);
+                    if arriving != after {
+                        self.rows.push(arriving);
+                    }
+                    self.rows.push(after);
+                }
+            }
             if self.status.is_none() && self.t_s >= max_time {
                 self.status = Some(FlightStatus::Diverged {
                     reason: format!(
@@ -540,7 +563,9 @@ impl<'m> Simulation<'m> {
         Ok(())
     }
 
-    fn track_extremes(&mut self, d: &Diagnostics) {
+    /// Keeps the largest dynamic pressure and axial acceleration; `step_end` counts the
+    /// aerodynamic-table misses (once per step, not again for the state after an event).
+    fn track_extremes(&mut self, d: &Diagnostics, step_end: bool) {
         if d.qbar_pa > self.max_qbar.0 {
             self.max_qbar = (d.qbar_pa, self.t_s);
         } else if d.qbar_pa < 0.9 * self.max_qbar.0 {
@@ -550,7 +575,7 @@ impl<'m> Simulation<'m> {
         if axial > self.max_axial.0 {
             self.max_axial = (axial, self.t_s);
         }
-        if d.aero_outside_table {
+        if step_end && d.aero_outside_table {
             self.aero_outside += 1;
         }
     }
@@ -682,10 +707,10 @@ impl<'m> Simulation<'m> {
             .earth_rotation
             .ecef_to_eci(self.t_s, &s.r_ecef, &s.v_ecef);
         let elements = OrbitalElements::from_state(&r_eci, &v_eci, self.mu_m3_s2());
-        let (_, d) = derivative(&self.context(), self.t_s, &self.x)?;
         self.insertion = Some(Insertion {
             t_s: self.t_s,
-            alt_m: d.geodetic.alt_m,
+            alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
+            radial_alt_m: s.r_ecef.norm() - crate::frames::wgs84::A_M,
             v_inertial_mps: v_eci.norm(),
             gamma_inertial_rad: (r_eci.dot(&v_eci) / (r_eci.norm() * v_eci.norm()))
                 .clamp(-1.0, 1.0)
@@ -704,11 +729,6 @@ impl<'m> Simulation<'m> {
             Some(_) => self.insertion_status = Some(status),
         }
         Ok(())
-    }
-
-    fn row(&self) -> Result<TrajectoryRow, FlightError> {
-        let (_, d) = derivative(&self.context(), self.t_s, &self.x)?;
-        Ok(self.row_with(d))
     }
 
     /// A row from diagnostics already computed at the current state.
@@ -732,22 +752,18 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    fn record_row(&mut self) -> Result<(), FlightError> {
-        let r = self.row()?;
-        self.rows.push(r);
-        Ok(())
-    }
-
+    /// Adds an event to the timeline (its trajectory row is written by the main loop,
+    /// after every event at this time has been applied).
     fn record_event(&mut self, name: &str) -> Result<(), FlightError> {
-        let r = self.row()?;
+        let s = RigidBodyState::unpack(&self.x);
+        let v_inertial_ecef = s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
         self.events.push(FlightEvent {
             name: name.to_string(),
             t_s: self.t_s,
-            alt_m: r.diagnostics.geodetic.alt_m,
-            v_rel_mps: r.state.v_ecef.norm(),
-            v_inertial_mps: r.v_inertial_ecef.norm(),
+            alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
+            v_rel_mps: s.v_ecef.norm(),
+            v_inertial_mps: v_inertial_ecef.norm(),
         });
-        self.rows.push(r);
         Ok(())
     }
 

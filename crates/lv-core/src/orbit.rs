@@ -93,6 +93,17 @@ impl OrbitalElements {
     pub fn apogee_altitude_m(&self) -> f64 {
         self.apogee_radius_m - wgs84::A_M
     }
+
+    /// Mean altitude: the semi-major axis less the WGS-84 equatorial radius, m (the mean of
+    /// the perigee and apogee altitudes; a circular orbit's altitude as launch providers
+    /// quote it). Infinite for an unbound orbit.
+    pub fn mean_altitude_m(&self) -> f64 {
+        if self.semi_major_axis_m > 0.0 {
+            self.semi_major_axis_m - wgs84::A_M
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 /// Time since the osculating apoapsis of the two-body orbit through (`r` m, `v` m/s, any

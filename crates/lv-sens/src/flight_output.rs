@@ -13,7 +13,7 @@ pub const TRAJECTORY_COLUMNS: &[&str] = &[
     "stage",
     "lat_deg",
     "lon_deg",
-    "alt_m",
+    "alt_geodetic_m",
     "x_ecef_m",
     "y_ecef_m",
     "z_ecef_m",
@@ -98,12 +98,14 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
         let e = &i.elements;
         json!({
             "t_s": i.t_s,
-            "alt_m": i.alt_m,
+            "alt_geodetic_m": i.alt_geodetic_m,
+            "radial_alt_m": i.radial_alt_m,
             "v_inertial_mps": i.v_inertial_mps,
             "gamma_inertial_deg": i.gamma_inertial_rad.to_degrees(),
             "inclination_deg": e.inclination_rad.to_degrees(),
             "semi_major_axis_m": e.semi_major_axis_m,
             "eccentricity": e.eccentricity,
+            "mean_alt_m": e.mean_altitude_m(),
             "perigee_alt_m": e.perigee_altitude_m(),
             "apogee_alt_m": e.apogee_altitude_m(),
             "raan_deg": e.raan_rad.to_degrees(),
@@ -113,16 +115,19 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
     });
     let target = match (&mission.target, &flight.insertion) {
         (Some(t), Some(i)) => {
-            let d_alt = i.alt_m - t.altitude_m;
-            let d_incl = i.elements.inclination_rad - t.inclination_rad;
+            let e = &i.elements;
             json!({
-                "altitude_m": t.altitude_m,
+                "mean_alt_m": t.mean_altitude_m,
+                "perigee_alt_m": t.perigee_altitude_m(),
+                "apogee_alt_m": t.apogee_altitude_m(),
                 "velocity_mps": t.velocity_mps,
                 "inclination_deg": t.inclination_rad.to_degrees(),
-                "d_alt_m": d_alt,
+                "d_mean_alt_m": e.mean_altitude_m() - t.mean_altitude_m,
+                "d_perigee_alt_m": e.perigee_altitude_m() - t.perigee_altitude_m(),
+                "d_apogee_alt_m": e.apogee_altitude_m() - t.apogee_altitude_m(),
                 "d_v_mps": i.v_inertial_mps - t.velocity_mps,
-                "d_incl_deg": d_incl.to_degrees(),
-                "within_limits": t.within_limits(i.alt_m, i.elements.inclination_rad),
+                "d_incl_deg": (e.inclination_rad - t.inclination_rad).to_degrees(),
+                "within_limits": within_limits(t, flight),
             })
         }
         _ => Value::Null,
@@ -137,7 +142,7 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
         "status": flight.status.name(),
         "reason": reason,
         "events": flight.events.iter().map(|e| json!({
-            "name": e.name, "t_s": e.t_s, "alt_m": e.alt_m,
+            "name": e.name, "t_s": e.t_s, "alt_geodetic_m": e.alt_geodetic_m,
             "v_rel_mps": e.v_rel_mps, "v_inertial_mps": e.v_inertial_mps,
         })).collect::<Vec<_>>(),
         "max_qbar_pa": flight.max_qbar.0,
@@ -147,5 +152,19 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
         "aero_outside_table_count": flight.aero_outside_table_count,
         "insertion": insertion,
         "target": target,
+    })
+}
+
+/// The verdict on a flight against its target ([`lv_core::mission::Target::within_limits`]):
+/// false unless it reached orbit.
+pub fn within_limits(target: &lv_core::mission::Target, flight: &Flight) -> bool {
+    flight.insertion.as_ref().is_some_and(|i| {
+        let e = &i.elements;
+        target.within_limits(
+            flight.status == lv_core::flight::FlightStatus::Orbit,
+            e.perigee_altitude_m(),
+            e.apogee_altitude_m(),
+            e.inclination_rad,
+        )
     })
 }

@@ -9,6 +9,7 @@
 //!   becoming a record with its status rather than an abort;
 //! - [`flight_output`]: one flight's trajectory rows and summary record, as `lvs run`
 //!   writes them and Python returns them;
+//! - [`mission_file`]: a mission written where it will fly (table paths relocated);
 //! - [`record`]: one record per case, emitted in case order whatever the thread count, and
 //!   its CSV row;
 //! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences, and
@@ -20,6 +21,7 @@
 pub mod cases;
 pub mod executor;
 pub mod flight_output;
+pub mod mission_file;
 pub mod monte_carlo;
 pub mod problem;
 pub mod record;

@@ -27,8 +27,12 @@ pub const FD_RELATIVE_STEP: f64 = 1e-2;
 /// An insertion quantity a goal can be put on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GoalQuantity {
-    /// Geodetic altitude, m.
-    AltM,
+    /// Geodetic altitude at insertion, m.
+    AltGeodeticM,
+    /// Radius at insertion less the equatorial radius, m.
+    RadialAltM,
+    /// Mean altitude of the orbit: semi-major axis less the equatorial radius, m.
+    MeanAltM,
     /// Inertial speed, m/s.
     VInertialMps,
     /// Inertial flight-path angle, deg.
@@ -45,8 +49,10 @@ pub enum GoalQuantity {
 
 impl GoalQuantity {
     /// Every quantity, in report order.
-    pub const ALL: [Self; 7] = [
-        Self::AltM,
+    pub const ALL: [Self; 9] = [
+        Self::AltGeodeticM,
+        Self::RadialAltM,
+        Self::MeanAltM,
         Self::VInertialMps,
         Self::GammaInertialDeg,
         Self::InclinationDeg,
@@ -58,7 +64,9 @@ impl GoalQuantity {
     /// The name, as in the insertion columns of `sweep.csv`.
     pub fn name(self) -> &'static str {
         match self {
-            Self::AltM => "alt_m",
+            Self::AltGeodeticM => "alt_geodetic_m",
+            Self::RadialAltM => "radial_alt_m",
+            Self::MeanAltM => "mean_alt_m",
             Self::VInertialMps => "v_inertial_mps",
             Self::GammaInertialDeg => "gamma_inertial_deg",
             Self::InclinationDeg => "inclination_deg",
@@ -73,11 +81,12 @@ impl GoalQuantity {
         Self::ALL.into_iter().find(|q| q.name() == name)
     }
 
-    /// Tolerance when none is given, in the quantity's unit: 50 m, 0.5 m/s, 0.005°, 0.005°,
-    /// 0.0005, 100 m, 100 m (half the targeting accuracy an upper stage is expected to reach).
+    /// Tolerance when none is given, in the quantity's unit: 50 m for the altitudes at
+    /// insertion and the mean altitude, 0.5 m/s, 0.005°, 0.005°, 0.0005, 100 m for perigee
+    /// and apogee (half the targeting accuracy an upper stage is expected to reach).
     pub fn default_tolerance(self) -> f64 {
         match self {
-            Self::AltM => 50.0,
+            Self::AltGeodeticM | Self::RadialAltM | Self::MeanAltM => 50.0,
             Self::VInertialMps => 0.5,
             Self::GammaInertialDeg | Self::InclinationDeg => 0.005,
             Self::Ecc => 5e-4,
@@ -86,15 +95,21 @@ impl GoalQuantity {
     }
 
     /// The `[target]` value, in the quantity's unit (0 for the flight-path angle; none for
-    /// perigee and apogee, which `[target]` does not give).
+    /// the geodetic altitude, which `[target]` does not give: its altitude is the orbit's;
+    /// for the radial altitude, the target's altitude when the target is circular).
     pub fn target_value(self, target: Option<&Target>) -> Option<f64> {
         match self {
             Self::GammaInertialDeg => Some(0.0),
-            Self::AltM => target.map(|t| t.altitude_m),
+            Self::AltGeodeticM => None,
+            Self::RadialAltM => target
+                .filter(|t| t.eccentricity == 0.0)
+                .map(|t| t.mean_altitude_m),
+            Self::MeanAltM => target.map(|t| t.mean_altitude_m),
             Self::VInertialMps => target.map(|t| t.velocity_mps),
             Self::InclinationDeg => target.map(|t| t.inclination_rad.to_degrees()),
             Self::Ecc => target.map(|t| t.eccentricity),
-            Self::PerigeeAltM | Self::ApogeeAltM => None,
+            Self::PerigeeAltM => target.map(Target::perigee_altitude_m),
+            Self::ApogeeAltM => target.map(Target::apogee_altitude_m),
         }
     }
 
@@ -112,7 +127,9 @@ impl GoalQuantity {
     /// The quantity at an insertion, in its unit.
     pub fn value(self, i: &Insertion) -> f64 {
         match self {
-            Self::AltM => i.alt_m,
+            Self::AltGeodeticM => i.alt_geodetic_m,
+            Self::RadialAltM => i.radial_alt_m,
+            Self::MeanAltM => i.elements.mean_altitude_m(),
             Self::VInertialMps => i.v_inertial_mps,
             Self::GammaInertialDeg => i.gamma_inertial_rad.to_degrees(),
             Self::InclinationDeg => i.elements.inclination_rad.to_degrees(),
@@ -162,14 +179,14 @@ impl GoalSpec {
     }
 }
 
-/// `alt_m = 741300 ± 10`.
+/// `radial_alt_m = 741300 ± 10`.
 impl std::fmt::Display for GoalSpec {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{} = {}", self.quantity.name(), self.wanted())
     }
 }
 
-/// A goal as asked for, before checking: `alt_m=741300+-50` on the command line.
+/// A goal as asked for, before checking: `radial_alt_m=741300+-50` on the command line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoalRequest {
     /// Quantity name.
@@ -610,7 +627,9 @@ fn dof_name(dof: Dof) -> &'static str {
 /// The goal quantities of an insertion record (the eccentricity as e, not e·cos ν).
 pub fn insertion_values(i: &InsertionRecord) -> impl Fn(GoalQuantity) -> f64 + '_ {
     move |q| match q {
-        GoalQuantity::AltM => i.alt_m,
+        GoalQuantity::AltGeodeticM => i.alt_geodetic_m,
+        GoalQuantity::RadialAltM => i.radial_alt_m,
+        GoalQuantity::MeanAltM => i.mean_alt_m,
         GoalQuantity::VInertialMps => i.v_inertial_mps,
         GoalQuantity::GammaInertialDeg => i.gamma_inertial_deg,
         GoalQuantity::InclinationDeg => i.inclination_deg,

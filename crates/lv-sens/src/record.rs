@@ -9,14 +9,19 @@ use lv_core::params::Dispersion;
 pub struct InsertionRecord {
     /// Insertion time, s.
     pub t_insertion_s: f64,
-    /// Geodetic altitude, m.
-    pub alt_m: f64,
+    /// Geodetic altitude at insertion, m.
+    pub alt_geodetic_m: f64,
+    /// Radius at insertion less the equatorial radius, m (for a circular orbit, its
+    /// altitude as launch providers quote it).
+    pub radial_alt_m: f64,
     /// Inertial speed, m/s.
     pub v_inertial_mps: f64,
     /// Inertial flight-path angle, deg.
     pub gamma_inertial_deg: f64,
     /// Inclination, deg.
     pub inclination_deg: f64,
+    /// Mean altitude of the orbit (semi-major axis less the equatorial radius), m.
+    pub mean_alt_m: f64,
     /// Perigee altitude above the equatorial radius, m.
     pub perigee_alt_m: f64,
     /// Apogee altitude above the equatorial radius, m.
@@ -26,12 +31,14 @@ pub struct InsertionRecord {
 }
 
 /// Names of the [`InsertionRecord`] columns, in CSV order.
-pub const INSERTION_COLUMNS: [&str; 8] = [
+pub const INSERTION_COLUMNS: [&str; 10] = [
     "t_insertion_s",
-    "alt_m",
+    "alt_geodetic_m",
+    "radial_alt_m",
     "v_inertial_mps",
     "gamma_inertial_deg",
     "inclination_deg",
+    "mean_alt_m",
     "perigee_alt_m",
     "apogee_alt_m",
     "ecc",
@@ -43,10 +50,12 @@ impl InsertionRecord {
         let i = f.insertion.as_ref()?;
         Some(Self {
             t_insertion_s: i.t_s,
-            alt_m: i.alt_m,
+            alt_geodetic_m: i.alt_geodetic_m,
+            radial_alt_m: i.radial_alt_m,
             v_inertial_mps: i.v_inertial_mps,
             gamma_inertial_deg: i.gamma_inertial_rad.to_degrees(),
             inclination_deg: i.elements.inclination_rad.to_degrees(),
+            mean_alt_m: i.elements.mean_altitude_m(),
             perigee_alt_m: i.elements.perigee_altitude_m(),
             apogee_alt_m: i.elements.apogee_altitude_m(),
             ecc: i.elements.eccentricity,
@@ -54,13 +63,15 @@ impl InsertionRecord {
     }
 
     /// The values in [`INSERTION_COLUMNS`] order.
-    pub fn values(&self) -> [f64; 8] {
+    pub fn values(&self) -> [f64; 10] {
         [
             self.t_insertion_s,
-            self.alt_m,
+            self.alt_geodetic_m,
+            self.radial_alt_m,
             self.v_inertial_mps,
             self.gamma_inertial_deg,
             self.inclination_deg,
+            self.mean_alt_m,
             self.perigee_alt_m,
             self.apogee_alt_m,
             self.ecc,
@@ -117,34 +128,40 @@ impl CaseRecord {
 }
 
 /// Header of `sweep.csv`.
-pub const SWEEP_COLUMNS: &str = "case,param,delta,value,status,t_insertion_s,alt_m,v_inertial_mps,gamma_inertial_deg,inclination_deg,perigee_alt_m,apogee_alt_m,ecc,d_alt_m,d_alt_pct,d_v_mps,d_incl_deg,within_limits,reason";
+pub const SWEEP_COLUMNS: &str = "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,within_limits,reason";
 
 /// Differences of a case from the nominal, and the accuracy check against the target.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deltas {
-    /// Altitude change, m.
-    pub d_alt_m: f64,
-    /// Altitude change, per cent of the nominal's.
-    pub d_alt_pct: f64,
+    /// Change of the geodetic altitude at insertion (the paper's Fig. 5 quantity), m.
+    pub d_alt_geodetic_m: f64,
+    /// The same, per cent of the nominal's.
+    pub d_alt_geodetic_pct: f64,
     /// Inertial speed change, m/s.
     pub d_v_mps: f64,
     /// Inclination change, deg.
     pub d_incl_deg: f64,
-    /// Altitude and inclination within the injection accuracy limits of the target orbit
-    /// (false when the mission has no target).
+    /// The orbit reached within the injection accuracy limits of the target
+    /// ([`Target::within_limits`]; false when the case did not reach orbit or the mission
+    /// has no target).
     pub within_limits: bool,
 }
 
 /// Deltas of a case against the nominal; `None` when the case has no insertion.
 pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
     let i = r.insertion.as_ref()?;
-    let d_alt_m = i.alt_m - nominal.alt_m;
-    let within_limits = r
-        .target
-        .is_some_and(|t| t.within_limits(i.alt_m, i.inclination_deg.to_radians()));
+    let d_alt_m = i.alt_geodetic_m - nominal.alt_geodetic_m;
+    let within_limits = r.target.is_some_and(|t| {
+        t.within_limits(
+            r.status == FlightStatus::Orbit.name(),
+            i.perigee_alt_m,
+            i.apogee_alt_m,
+            i.inclination_deg.to_radians(),
+        )
+    });
     Some(Deltas {
-        d_alt_m,
-        d_alt_pct: 100.0 * d_alt_m / nominal.alt_m,
+        d_alt_geodetic_m: d_alt_m,
+        d_alt_geodetic_pct: 100.0 * d_alt_m / nominal.alt_geodetic_m,
         d_v_mps: i.v_inertial_mps - nominal.v_inertial_mps,
         d_incl_deg: i.inclination_deg - nominal.inclination_deg,
         within_limits,
@@ -169,13 +186,13 @@ fn push_results(row: &mut String, r: &CaseRecord, nominal: Option<&InsertionReco
                 row.push_str(&num(v));
             }
         }
-        None => row.push_str(",,,,,,,,"),
+        None => row.push_str(&",".repeat(INSERTION_COLUMNS.len())),
     }
     match nominal.and_then(|n| deltas(r, n)) {
         Some(d) => row.push_str(&format!(
             ",{},{},{},{},{}",
-            num(d.d_alt_m),
-            num(d.d_alt_pct),
+            num(d.d_alt_geodetic_m),
+            num(d.d_alt_geodetic_pct),
             num(d.d_v_mps),
             num(d.d_incl_deg),
             d.within_limits
@@ -213,7 +230,7 @@ pub fn mc_columns(dispersions: &[Dispersion]) -> String {
         h.push(',');
         h.push_str(c);
     }
-    h.push_str(",d_alt_m,d_alt_pct,d_v_mps,d_incl_deg,within_limits,reason");
+    h.push_str(",d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,within_limits,reason");
     h
 }
 
@@ -231,5 +248,54 @@ pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize
 impl AsRef<CaseRecord> for CaseRecord {
     fn as_ref(&self) -> &CaseRecord {
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_case_that_did_not_reach_orbit_is_never_within_the_limits() {
+        let target = lv_core::mission::Mission::default_mission()
+            .unwrap()
+            .target
+            .unwrap();
+        let nominal = InsertionRecord {
+            t_insertion_s: 567.0,
+            alt_geodetic_m: 743.3e3,
+            radial_alt_m: 741.3e3,
+            v_inertial_mps: 7482.5,
+            gamma_inertial_deg: 0.0,
+            inclination_deg: 98.3,
+            mean_alt_m: 741.3e3,
+            perigee_alt_m: 741.3e3,
+            apogee_alt_m: 741.3e3,
+            ecc: 0.0,
+        };
+        let case = |status: &str, perigee_alt_m: f64| CaseRecord {
+            index: 1,
+            label: "x".into(),
+            deltas: vec![1.0],
+            values: vec![1.0],
+            status: status.into(),
+            reason: String::new(),
+            insertion: Some(InsertionRecord {
+                perigee_alt_m,
+                ..nominal
+            }),
+            target: Some(target),
+        };
+        let within = |status, perigee| {
+            deltas(&case(status, perigee), &nominal)
+                .unwrap()
+                .within_limits
+        };
+        assert!(within("orbit", 741.3e3));
+        // The insertion altitude is the target's, the perigee is not (nor is the status).
+        assert!(!within("orbit", 318e3));
+        assert!(!within("suborbital", 741.3e3));
+        // The row says so too.
+        assert!(csv_row(&case("suborbital", 741.3e3), Some(&nominal)).contains(",false,"));
     }
 }

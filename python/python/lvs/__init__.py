@@ -5,14 +5,22 @@ package is its Python face. Results are NumPy arrays and pandas DataFrames with 
 column names and values (``sweep.csv``, ``mc.csv``, ``trajectory.csv``, ``summary.json``).
 SI units inside; degrees and kilometres only where a name says so (``lat_deg``).
 
+Orbit altitudes (``mean_alt_m``, ``perigee_alt_m``, ``apogee_alt_m``) are measured above
+the WGS-84 equatorial radius, as launch providers quote them; ``alt_geodetic_m`` is the
+geodetic altitude over the ellipsoid.
+
 >>> import lvs
 >>> flight = lvs.Mission.default().run()
->>> round(flight.insertion["alt_m"] / 1e3, 1)
+>>> round(flight.insertion["mean_alt_m"] / 1e3, 1)
 741.3
+
+``lvs.dask`` and ``lvs.plot`` are imported on first use (they need the ``dask`` and
+``plot`` extras).
 """
 
 from __future__ import annotations
 
+import importlib
 import io
 import json
 import os
@@ -30,6 +38,7 @@ __all__ = [
     "TRAJECTORY_COLUMNS",
     "Atmosphere",
     "Flight",
+    "FlightEndedEarly",
     "LvsError",
     "Mission",
     "MissionError",
@@ -63,12 +72,34 @@ def _threads(threads: int | None) -> int:
     return int(threads)
 
 
+def __getattr__(name: str) -> Any:
+    """``lvs.dask`` and ``lvs.plot`` without an ``import lvs.dask`` of their own: imported
+    on first use, since they need optional extras."""
+    if name in ("dask", "plot"):
+        return importlib.import_module(f"lvs.{name}")
+    raise AttributeError(f"module 'lvs' has no attribute {name!r}")
+
+
+class FlightEndedEarly(LvsError):  # type: ignore[misc]
+    """A flight that ended in ``impact`` before its plan ended, or ``diverged`` (what
+    ``lvs run`` reports with exit code 3). ``flight`` holds its data."""
+
+    def __init__(self, message: str, flight: Flight) -> None:
+        super().__init__(message)
+        self.flight = flight
+
+
 class Flight:
     """One flight: its summary record and its trajectory.
 
     ``summary`` is the record ``lvs run`` writes as ``summary.json`` (status, events, max q,
     insertion, target); ``trajectory`` maps each ``trajectory.csv`` column to a NumPy
-    array (``phase`` to an array of text).
+    array (``phase`` to an array of text). At an event time the trajectory holds the state
+    just after the events, preceded by the arriving state where the two differ.
+
+    :meth:`Mission.run` returns every flight; :attr:`completed` tells, as ``lvs run``'s exit
+    code does, whether it ended as planned, and :meth:`raise_for_status` raises
+    :class:`FlightEndedEarly` when it did not.
     """
 
     __slots__ = ("summary", "trajectory")
@@ -79,12 +110,27 @@ class Flight:
 
     @property
     def status(self) -> str:
-        """``orbit``, ``suborbital``, ``impact`` or ``diverged``."""
+        """``orbit``, ``suborbital`` (final-stage burnout reached, perigee above or below
+        100 km), ``ended`` (the plan's end time), ``impact`` or ``diverged``."""
         return str(self.summary["status"])
 
     @property
+    def completed(self) -> bool:
+        """Whether the flight ended as planned: false for ``impact`` and ``diverged`` (exit
+        code 3 of ``lvs run``)."""
+        return self.status not in ("impact", "diverged")
+
+    def raise_for_status(self) -> Flight:
+        """Raises :class:`FlightEndedEarly` unless the flight :attr:`completed`; returns the
+        flight otherwise."""
+        if not self.completed:
+            reason = self.summary.get("reason") or self.status
+            raise FlightEndedEarly(f"the flight ended early: {reason}", self)
+        return self
+
+    @property
     def events(self) -> list[dict[str, Any]]:
-        """The timeline: name, t_s, alt_m, v_rel_mps, v_inertial_mps per event."""
+        """The timeline: name, t_s, alt_geodetic_m, v_rel_mps, v_inertial_mps per event."""
         return list(self.summary["events"])
 
     @property
@@ -98,7 +144,7 @@ class Flight:
 
     def __repr__(self) -> str:
         i = self.insertion
-        where = "" if i is None else f", insertion {i['alt_m'] / 1e3:.3f} km"
+        where = "" if i is None else f", orbit {i['mean_alt_m'] / 1e3:.3f} km mean altitude"
         return f"Flight({self.status}{where}, {len(self.trajectory['t_s'])} rows)"
 
 
@@ -175,8 +221,10 @@ class Mission:
         merged.update(named)
         return Mission(self._core.with_params(merged))
 
-    def run(self, dof: int = 6) -> Flight:
-        """Flies the mission with the 6DOF or 3DOF model (the GIL is released)."""
+    def run(self, dof: int = 6, *, check: bool = False) -> Flight:
+        """Flies the mission with the 6DOF or 3DOF model (the GIL is released). With
+        ``check``, a flight that ended in impact or diverged raises
+        :class:`FlightEndedEarly` (see :meth:`Flight.raise_for_status`)."""
         summary, t_s, phase, stage, numbers = self._core.run_data(dof)
         trajectory: dict[str, np.ndarray] = {
             "t_s": t_s,
@@ -185,11 +233,14 @@ class Mission:
         }
         for j, column in enumerate(TRAJECTORY_COLUMNS[3:]):
             trajectory[column] = numbers[:, j]
-        return Flight(json.loads(summary), trajectory)
+        flight = Flight(json.loads(summary), trajectory)
+        return flight.raise_for_status() if check else flight
 
-    def to_toml(self) -> str:
-        """The mission as TOML: its source text with every change in place."""
-        return self._core.to_toml()
+    def to_toml(self, path: str | os.PathLike[str] | None = None) -> str:
+        """The mission as TOML: its source text with every change in place. With ``path``
+        it is also written there so that it flies from there: table paths relative to
+        that folder, the embedded mission's tables written beside it."""
+        return self._core.to_toml(None if path is None else os.fspath(path))
 
     def __reduce__(self) -> tuple[Any, tuple[str, str, str | None]]:
         text, source_name, tables_dir = self._core.state()
@@ -255,11 +306,11 @@ def evaluate(
     """Runs one case per row of ``changes`` (n × len(names): each parameter's change from
     nominal in its unit, as in a sweep), in parallel in Rust with the GIL released.
 
-    Returns the insertion quantities, an n × 8 array in :data:`INSERTION_COLUMNS` order
+    Returns the insertion quantities, an n × 10 array in :data:`INSERTION_COLUMNS` order
     (NaN where a case did not reach insertion), and with ``return_status`` also each
     case's status. This is the function SALib's samples go through::
 
-        Y = lvs.evaluate(mission, problem["names"], SALib_sample)[:, 1]  # alt_m
+        Y = lvs.evaluate(mission, problem["names"], SALib_sample)[:, 6]  # mean_alt_m
     """
     x = np.ascontiguousarray(np.asarray(changes, dtype=np.float64))
     if x.ndim == 1 and len(names) == 1:

@@ -39,7 +39,7 @@ def trajectory(flight: Flight) -> Figure:
     t = flight.trajectory
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.0, 8.0))
     series = [
-        ("alt_m", 1e3, "altitude (km)"),
+        ("alt_geodetic_m", 1e3, "geodetic altitude (km)"),
         ("v_inertial_mps", 1.0, "inertial velocity (m/s)"),
         ("gamma_inertial_deg", 1.0, "inertial flight-path angle (deg)"),
     ]
@@ -89,7 +89,7 @@ def sweep(table: pd.DataFrame) -> Figure:
     for ax, p in zip(flat, params):
         r = rows[rows["param"] == p].sort_values("delta")
         unit = units.get(p, p.rsplit("_", 1)[-1])
-        ax.plot(r["delta"], r["d_alt_m"] / 1e3, marker="o", markersize=3, color="k")
+        ax.plot(r["delta"], r["d_alt_geodetic_m"] / 1e3, marker="o", markersize=3, color="k")
         ax.axhline(0.0, color="0.6", linewidth=0.6)
         ax.set_title(p)
         ax.set_xlabel(f"change from nominal ({unit})")

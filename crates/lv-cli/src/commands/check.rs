@@ -119,8 +119,8 @@ pub fn run(path: Option<&Path>) -> Result<()> {
     if let Some(t) = &m.target {
         writeln!(
             out,
-            "target    {:.1} km, {:.1} m/s, i = {:.2} deg, e = {}; accuracy ±{:.1} km, ±{:.2} deg",
-            t.altitude_m / 1e3,
+            "target    mean altitude {:.1} km (above the equatorial radius), {:.1} m/s, i = {:.2} deg, e = {}; accuracy ±{:.1} km in perigee and apogee, ±{:.2} deg",
+            t.mean_altitude_m / 1e3,
             t.velocity_mps,
             t.inclination_rad.to_degrees(),
             t.eccentricity,

@@ -183,7 +183,7 @@ fn summarize(t: &StudyTable, study: &MonteCarlo, mission: &str, dof: &str) -> Re
     let mut quantities = Map::new();
     for name in INSERTION_COLUMNS
         .iter()
-        .chain(&["d_alt_m", "d_v_mps", "d_incl_deg"])
+        .chain(&["d_alt_geodetic_m", "d_v_mps", "d_incl_deg"])
     {
         quantities.insert(name.to_string(), statistics(&column(name)?));
     }
@@ -272,7 +272,7 @@ fn print_summary(out: &mut dyn Write, s: &Value) -> io::Result<()> {
     let q = &s["insertion"];
     for name in INSERTION_COLUMNS
         .iter()
-        .chain(&["d_alt_m", "d_v_mps", "d_incl_deg"])
+        .chain(&["d_alt_geodetic_m", "d_v_mps", "d_incl_deg"])
     {
         print_statistics(out, name, &q[*name], 22)?;
     }

@@ -130,8 +130,8 @@ fn flight_section(dir: &Path) -> Result<String> {
         ),
         ("insertion time (s)".into(), number(&i["t_s"], 2)),
         (
-            "insertion altitude (km)".into(),
-            number(&(i["alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
+            "geodetic altitude at insertion (km)".into(),
+            number(&(i["alt_geodetic_m"].as_f64().map(|v| v / 1e3).into()), 3),
         ),
         (
             "inertial velocity (m/s)".into(),
@@ -144,11 +144,12 @@ fn flight_section(dir: &Path) -> Result<String> {
         ("eccentricity".into(), number(&i["eccentricity"], 6)),
         ("inclination (deg)".into(), number(&i["inclination_deg"], 4)),
         (
-            "perigee / apogee altitude (km)".into(),
+            "orbit: mean, perigee / apogee altitude above the equatorial radius (km)".into(),
             format!(
-                "{} / {}",
-                number(&(i["perigee_alt_m"].as_f64().map(|v| v / 1e3).into()), 2),
-                number(&(i["apogee_alt_m"].as_f64().map(|v| v / 1e3).into()), 2)
+                "{}, {} / {}",
+                number(&(i["mean_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
+                number(&(i["perigee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
+                number(&(i["apogee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3)
             ),
         ),
         (
@@ -170,14 +171,20 @@ fn flight_section(dir: &Path) -> Result<String> {
     ];
     if !t.is_null() {
         rows.push((
-            "target altitude (km)".into(),
-            number(&(t["altitude_m"].as_f64().map(|v| v / 1e3).into()), 3),
+            "target: mean, perigee / apogee altitude (km)".into(),
+            format!(
+                "{}, {} / {}",
+                number(&(t["mean_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
+                number(&(t["perigee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
+                number(&(t["apogee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3)
+            ),
         ));
         rows.push((
-            "miss: altitude (m), inclination (deg)".into(),
+            "miss: perigee, apogee altitude (m), inclination (deg)".into(),
             format!(
-                "{}, {}",
-                number(&t["d_alt_m"], 1),
+                "{}, {}, {}",
+                number(&t["d_perigee_alt_m"], 1),
+                number(&t["d_apogee_alt_m"], 1),
                 number(&t["d_incl_deg"], 4)
             ),
         ));
@@ -194,7 +201,7 @@ fn flight_section(dir: &Path) -> Result<String> {
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             number(&e["t_s"], 2),
             escape(e["name"].as_str().unwrap_or("")),
-            number(&(e["alt_m"].as_f64().map(|v| v / 1e3).into()), 2),
+            number(&(e["alt_geodetic_m"].as_f64().map(|v| v / 1e3).into()), 2),
             number(&e["v_inertial_mps"], 1)
         );
     }
@@ -279,7 +286,7 @@ pub fn report(dir: &Path, mission: Option<&Path>) -> Result<()> {
          body {{ font-family: sans-serif; max-width: 1400px; margin: 2em auto; color: #111; }}\n\
          table {{ border-collapse: collapse; margin: 1em 0; }}\n\
          th, td {{ border: 1px solid #999; padding: 0.2em 0.6em; text-align: left; }}\n\
-         figure {{ margin: 1.5em 0; }} svg {{ max-width: 100%; height: auto; }}\n\
+         figure {{ margin: 1.5em 0; overflow-x: auto; }} svg {{ display: block; }}\n\
          </style>\n</head>\n<body>\n<h1>lvs report: {title}</h1>\n\
          <p>Written by lvs {version} from the files in this folder; the figures are also \
          there as SVG and PNG.</p>\n{body}</body>\n</html>\n",

@@ -82,7 +82,24 @@ pub fn run(
     if plot {
         super::plot::after(out_dir, mission.target.as_ref())?;
     }
-    Ok(())
+    ended_as_planned(&flight)
+}
+
+/// Exit code 3 for a flight that ended in `impact` before its plan ended, or `diverged`.
+pub fn ended_as_planned(flight: &lv_core::flight::Flight) -> Result<()> {
+    use lv_core::flight::FlightStatus;
+    match &flight.status {
+        FlightStatus::Impact => Err(crate::error::FlightEndedEarly(format!(
+            "the flight ended in impact at {} s, before its plan ended (outputs written)",
+            flight.events.last().map_or(f64::NAN, |e| e.t_s)
+        ))
+        .into()),
+        FlightStatus::Diverged { reason } => Err(crate::error::FlightEndedEarly(format!(
+            "the flight diverged: {reason} (outputs written)"
+        ))
+        .into()),
+        FlightStatus::Orbit | FlightStatus::Suborbital | FlightStatus::Ended => Ok(()),
+    }
 }
 
 fn print_summary(
@@ -117,7 +134,7 @@ fn print_summary(
             "{:>9.2}  {:<44} {:>10.2} {:>10.1} {:>10.1}",
             e.t_s,
             e.name,
-            e.alt_m / 1e3,
+            e.alt_geodetic_m / 1e3,
             e.v_rel_mps,
             e.v_inertial_mps
         )?;
@@ -133,7 +150,11 @@ fn print_summary(
     if let Some(i) = &f.insertion {
         let e = &i.elements;
         writeln!(out, "\ninsertion at {:.2} s", i.t_s)?;
-        writeln!(out, "  altitude            {:>12.3} km", i.alt_m / 1e3)?;
+        writeln!(
+            out,
+            "  geodetic altitude   {:>12.3} km",
+            i.alt_geodetic_m / 1e3
+        )?;
         writeln!(out, "  inertial velocity   {:>12.2} m/s", i.v_inertial_mps)?;
         writeln!(
             out,
@@ -147,7 +168,8 @@ fn print_summary(
         )?;
         writeln!(
             out,
-            "  perigee / apogee    {:>8.1} / {:.1} km",
+            "  orbit altitude      {:>12.3} km mean, {:.3} x {:.3} km (perigee x apogee, above the equatorial radius)",
+            e.mean_altitude_m() / 1e3,
             e.perigee_altitude_m() / 1e3,
             e.apogee_altitude_m() / 1e3
         )?;
@@ -158,14 +180,13 @@ fn print_summary(
             e.eccentricity
         )?;
         if let Some(t) = &m.target {
-            let d_alt = i.alt_m - t.altitude_m;
             let d_incl = (e.inclination_rad - t.inclination_rad).to_degrees();
-            let ok = d_alt.abs() <= t.altitude_tolerance_m
-                && d_incl.abs() <= t.inclination_tolerance_rad.to_degrees();
+            let ok = lv_sens::flight_output::within_limits(t, f);
             writeln!(
                 out,
-                "  against target      Δalt {:+.2} km, Δv {:+.1} m/s, Δi {:+.3} deg: {}",
-                d_alt / 1e3,
+                "  against target      Δperigee {:+.2} km, Δapogee {:+.2} km, Δv {:+.1} m/s, Δi {:+.3} deg: {}",
+                (e.perigee_altitude_m() - t.perigee_altitude_m()) / 1e3,
+                (e.apogee_altitude_m() - t.apogee_altitude_m()) / 1e3,
                 i.v_inertial_mps - t.velocity_mps,
                 d_incl,
                 if ok {

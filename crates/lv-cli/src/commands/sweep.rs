@@ -141,11 +141,11 @@ fn print_retargeted(out: &mut dyn Write, p: &TargetingProblem, path: &Path) -> R
     );
     let [delta, d_alt, d_v, d_incl, flights, rt_alt, rt_ecc] = [
         "delta",
-        "d_alt_m",
+        "d_alt_geodetic_m",
         "d_v_mps",
         "d_incl_deg",
         "retarget_flights",
-        "retargeted_alt_m",
+        "retargeted_mean_alt_m",
         "retargeted_ecc",
     ]
     .map(|name| t.numbers(name));
@@ -165,12 +165,19 @@ fn print_retargeted(out: &mut dyn Write, p: &TargetingProblem, path: &Path) -> R
     write!(
         out,
         "\n{:<16} {:>8} {:>10} | {:>12} {:>9} {:>10} | {:>9} {:>7}",
-        "parameter", "delta", "status", "d_alt_km", "d_v_mps", "d_incl_deg", "retarget", "flights"
+        "parameter",
+        "delta",
+        "status",
+        "d_alt_geo_km",
+        "d_v_mps",
+        "d_incl_deg",
+        "retarget",
+        "flights"
     )?;
     for k in 0..p.free.len() {
         write!(out, " {:>10}", format!("c{}", k + 1))?;
     }
-    writeln!(out, " {:>11} {:>9}", "alt_km", "ecc")?;
+    writeln!(out, " {:>11} {:>9}", "mean_alt_km", "ecc")?;
     for k in 0..param.len() {
         write!(
             out,
@@ -221,9 +228,9 @@ fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>> {
     let (param, within) = (t.texts("param")?, t.flags("within_limits")?);
     let [delta, alt, d_alt, d_pct, v, incl] = [
         "delta",
-        "alt_m",
-        "d_alt_m",
-        "d_alt_pct",
+        "alt_geodetic_m",
+        "d_alt_geodetic_m",
+        "d_alt_geodetic_pct",
         "v_inertial_mps",
         "inclination_deg",
     ]
@@ -256,7 +263,7 @@ fn print_summary(out: &mut dyn Write, rows: &[SweepRow], path: &Path) -> io::Res
     };
     writeln!(
         out,
-        "nominal insertion: {:.3} km, {:.2} m/s, i {:.3} deg",
+        "nominal insertion: geodetic altitude {:.3} km, {:.2} m/s, i {:.3} deg",
         n_alt / 1e3,
         n_v,
         n_i

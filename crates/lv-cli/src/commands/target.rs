@@ -8,7 +8,7 @@ use lv_core::dynamics::Dof;
 use lv_sens::problem::{insertion_values, GoalRequest, NotTargeted, Overrides, TargetingProblem};
 use lv_sens::targeting::{Iteration, TargetingError};
 use std::io::{self, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The command line of `lvs target`.
 pub struct TargetArgs<'a> {
@@ -35,7 +35,7 @@ pub fn parse_dof(dof: u8) -> Result<Dof> {
     }
 }
 
-/// `--goal alt_m=741300+-50,ecc=0,inclination_deg`: quantity, optional value, optional
+/// `--goal radial_alt_m=741300+-50,ecc=0,inclination_deg`: quantity, optional value, optional
 /// tolerance after `+-` (or `±`).
 pub fn parse_goals(text: &str) -> Result<Vec<GoalRequest>> {
     text.split(',')
@@ -89,7 +89,7 @@ pub fn run(a: TargetArgs) -> Result<()> {
     let out = &mut io::stdout().lock();
     print_problem(out, &problem)?;
     match problem.solve(&doc) {
-        Ok(t) => {
+        Ok(mut t) => {
             print_iterations(out, &problem, &t.solution.iterations)?;
             writeln!(
                 out,
@@ -106,20 +106,30 @@ pub fn run(a: TargetArgs) -> Result<()> {
                     x - s
                 )?;
             }
-            let values = insertion_values(&t.insertion);
-            for g in &problem.goals {
-                writeln!(
-                    out,
-                    "  {:<22} {:>16.6}  goal {}",
-                    g.quantity.name(),
-                    values(g.quantity),
-                    g.wanted()
-                )?;
+            {
+                let values = insertion_values(&t.insertion);
+                for g in &problem.goals {
+                    writeln!(
+                        out,
+                        "  {:<22} {:>16.6}  goal {}",
+                        g.quantity.name(),
+                        values(g.quantity),
+                        g.wanted()
+                    )?;
+                }
             }
             match a.out {
                 Some(path) => {
+                    let tables = relocate(&mut t, path)?;
                     let text = t.tuned_text(&problem, &command_line(&a))?;
                     write_atomically(path, |w| w.write_all(text.as_bytes()))?;
+                    for table in tables {
+                        writeln!(
+                            out,
+                            "\nwrote {} (a table the mission names)",
+                            table.display()
+                        )?;
+                    }
                     writeln!(out, "\nwrote {}", path.display())?;
                 }
                 None => writeln!(out, "\n(give --out TUNED.toml to write the tuned mission)")?,
@@ -131,9 +141,24 @@ pub fn run(a: TargetArgs) -> Result<()> {
                 print_iterations(out, &problem, iterations)?;
             }
             out.flush()?;
-            Err(anyhow::Error::new(*error).context("targeting failed"))
+            Err(anyhow::Error::new(*error)
+                .context(crate::error::GoalNotMet("targeting failed".into())))
         }
     }
+}
+
+/// Makes the tuned document fly from where `path` puts it: its table paths relative to
+/// that folder, and the tables that exist only inside lvs (the embedded mission's) written
+/// beside it; returns those written. A table already there with other content is bad input.
+fn relocate(t: &mut lv_sens::problem::Targeted, path: &Path) -> Result<Vec<PathBuf>> {
+    use lv_sens::mission_file::{prepare, WriteMissionError};
+    let (moved, written) = prepare(&t.document, path).map_err(|e| match e {
+        WriteMissionError::Mission(m) => anyhow::Error::new(m),
+        WriteMissionError::Conflict(_) => BadInput(format!("--out {}: {e}", path.display())).into(),
+        WriteMissionError::Io(..) => anyhow::Error::new(e),
+    })?;
+    t.document = moved;
+    Ok(written)
 }
 
 /// The invocation, for the note in the tuned file (paths as given, no absolute folders).

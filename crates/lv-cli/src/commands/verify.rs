@@ -301,12 +301,13 @@ fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
         flight.status,
         lv_core::flight::FlightStatus::Impact | lv_core::flight::FlightStatus::Diverged { .. }
     ) {
-        anyhow::bail!(
+        return Err(crate::error::FlightEndedEarly(format!(
             "{}: the flight stopped early ({}: {:?})",
             case.name,
             flight.status.name(),
             flight.status
-        );
+        ))
+        .into());
     }
     let rows: BTreeMap<i64, &TrajectoryRow> =
         flight.rows.iter().map(|r| (time_key(r.t_s), r)).collect();

@@ -35,7 +35,7 @@ impl FlightData {
         let table = StudyTable::read(&dir.join("trajectory.csv"))?;
         let mut columns = BTreeMap::new();
         for name in [
-            "alt_m",
+            "alt_geodetic_m",
             "v_inertial_mps",
             "gamma_inertial_deg",
             "qbar_pa",
@@ -331,7 +331,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         TimeFigure {
             stem: "altitude",
             title: "Altitude (paper Fig. 2)".into(),
-            panels: vec![panel("alt_m", 1e3, "altitude (km)")],
+            panels: vec![panel("alt_geodetic_m", 1e3, "altitude (km)")],
             legend: SeriesLabelPosition::LowerRight,
             data: &d,
         },

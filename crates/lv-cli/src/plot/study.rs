@@ -40,7 +40,7 @@ pub fn sweep_curves(path: &Path) -> Result<Vec<SweepCurve>> {
     let (param, delta, d_alt) = (
         t.texts("param")?,
         t.numbers("delta")?,
-        t.numbers("d_alt_m")?,
+        t.numbers("d_alt_geodetic_m")?,
     );
     let mut curves: Vec<SweepCurve> = Vec::new();
     for k in 0..param.len() {
@@ -275,8 +275,8 @@ pub fn write_sweep(dir: &Path, target: Option<&Target>) -> Result<Vec<PathBuf>> 
 
 /// The Monte Carlo samples (sample 0, the nominal, left out) that reached insertion.
 pub struct Samples {
-    /// Insertion altitude, km.
-    pub alt_km: Vec<f64>,
+    /// Mean orbit altitude (semi-major axis less the equatorial radius), km.
+    pub mean_alt_km: Vec<f64>,
     /// Inertial speed, m/s.
     pub v_mps: Vec<f64>,
     /// Inclination, deg.
@@ -293,7 +293,7 @@ impl Samples {
         let t = StudyTable::read(path)?;
         let sample = t.numbers("sample")?;
         let [alt, v, incl, perigee, apogee] = [
-            "alt_m",
+            "mean_alt_m",
             "v_inertial_mps",
             "inclination_deg",
             "perigee_alt_m",
@@ -310,7 +310,7 @@ impl Samples {
                 .collect()
         };
         Ok(Self {
-            alt_km: pick(&alt, 1e3),
+            mean_alt_km: pick(&alt, 1e3),
             v_mps: pick(&v, 1.0),
             incl_deg: pick(&incl, 1.0),
             perigee_km: pick(&perigee, 1e3),
@@ -365,7 +365,7 @@ impl Figure for McHistograms<'_> {
             .titled(
                 &format!(
                     "Monte Carlo: {} samples at insertion; dashed: target, solid: accuracy limits",
-                    self.samples.alt_km.len()
+                    self.samples.mean_alt_km.len()
                 ),
                 ("sans-serif", 18),
             )
@@ -374,9 +374,9 @@ impl Figure for McHistograms<'_> {
         let t = self.target;
         let panels: [HistogramPanel; 3] = [
             (
-                &self.samples.alt_km,
-                "insertion altitude (km)",
-                t.map(|t| (t.altitude_m / 1e3, Some(t.altitude_tolerance_m / 1e3))),
+                &self.samples.mean_alt_km,
+                "mean orbit altitude, above R_eq (km)",
+                t.map(|t| (t.mean_altitude_m / 1e3, Some(t.altitude_tolerance_m / 1e3))),
             ),
             (
                 &self.samples.v_mps,

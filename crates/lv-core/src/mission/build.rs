@@ -13,27 +13,57 @@ use crate::vehicle::{
 };
 
 /// The target orbit and its accuracy band.
+///
+/// Orbit altitudes are measured above the WGS-84 equatorial radius, as launch providers
+/// quote them: `mean_altitude_m` is the semi-major axis less that radius, so a circular
+/// target's is its radius less the equatorial radius (a geodetic altitude would vary by
+/// kilometres around a polar orbit).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
-    /// Insertion altitude, m.
-    pub altitude_m: f64,
+    /// Mean altitude a − R_eq, m.
+    pub mean_altitude_m: f64,
     /// Inertial velocity at insertion, m/s.
     pub velocity_mps: f64,
     /// Inclination, rad.
     pub inclination_rad: f64,
     /// Eccentricity.
     pub eccentricity: f64,
-    /// ± altitude, m.
+    /// ± orbit altitude (perigee and apogee each), m.
     pub altitude_tolerance_m: f64,
     /// ± inclination, rad.
     pub inclination_tolerance_rad: f64,
 }
 
 impl Target {
-    /// Whether an insertion at `alt_m` (m) and inclination `inclination_rad` (rad) lies
-    /// within the injection accuracy limits.
-    pub fn within_limits(&self, alt_m: f64, inclination_rad: f64) -> bool {
-        (alt_m - self.altitude_m).abs() <= self.altitude_tolerance_m
+    /// Semi-major axis, m.
+    pub fn semi_major_axis_m(&self) -> f64 {
+        self.mean_altitude_m + wgs84::A_M
+    }
+
+    /// Perigee altitude above the equatorial radius, m.
+    pub fn perigee_altitude_m(&self) -> f64 {
+        self.semi_major_axis_m() * (1.0 - self.eccentricity) - wgs84::A_M
+    }
+
+    /// Apogee altitude above the equatorial radius, m.
+    pub fn apogee_altitude_m(&self) -> f64 {
+        self.semi_major_axis_m() * (1.0 + self.eccentricity) - wgs84::A_M
+    }
+
+    /// The verdict on an orbit: within the injection accuracy limits when the flight
+    /// reached orbit (`reached_orbit`: status `orbit`), its perigee and apogee altitudes
+    /// (m, above the equatorial radius) are each within ± the altitude tolerance of the
+    /// target's, and its inclination (rad) within ± the inclination tolerance.
+    pub fn within_limits(
+        &self,
+        reached_orbit: bool,
+        perigee_alt_m: f64,
+        apogee_alt_m: f64,
+        inclination_rad: f64,
+    ) -> bool {
+        reached_orbit
+            && (perigee_alt_m - self.perigee_altitude_m()).abs() <= self.altitude_tolerance_m
+            && (apogee_alt_m - self.apogee_altitude_m()).abs() <= self.altitude_tolerance_m
             && (inclination_rad - self.inclination_rad).abs() <= self.inclination_tolerance_rad
     }
 }
@@ -198,9 +228,19 @@ pub struct IntegratorSettings {
     pub coast_step_s: f64,
     /// Step of the 3DOF model, s.
     pub step_3dof_s: f64,
+    /// Most integration steps of one flight.
+    pub max_steps: u64,
     /// Trajectory output interval, s.
     pub output_interval_s: f64,
 }
+
+/// Most trajectory rows at the output interval one flight may write (`integrator.max_time_s`
+/// over `output.interval_s`), so that a run's output stays bounded.
+pub const MAX_OUTPUT_ROWS: f64 = 1e6;
+/// Largest `integrator.max_steps`.
+pub const MAX_STEPS_LIMIT: u64 = 1_000_000_000;
+/// Longest flight, s (`integrator.max_time_s`): 100 days.
+pub const MAX_TIME_LIMIT_S: f64 = 8.64e6;
 
 /// The 6DOF attitude autopilot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -317,8 +357,8 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         .map_err(|r| ck.err("launch.epoch_utc", format!("{r}, got {:?}", l.epoch_utc)))?;
     let gravity = build_gravity(&ck, &c.environment.gravity)?;
     let atmosphere = match c.environment.atmosphere {
-        AtmosphereConfig::None => AtmosphereModel::None,
-        AtmosphereConfig::Us1976 => AtmosphereModel::UsStandard1976,
+        AtmosphereConfig::None {} => AtmosphereModel::None,
+        AtmosphereConfig::Us1976 {} => AtmosphereModel::UsStandard1976,
     };
     let target = c
         .target
@@ -363,7 +403,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
 
 fn build_gravity(ck: &Checker, g: &GravityConfig) -> Result<GravityModel, MissionError> {
     Ok(match *g {
-        GravityConfig::None => GravityModel::None,
+        GravityConfig::None {} => GravityModel::None,
         GravityConfig::PointMass { mu_m3_s2 } => GravityModel::PointMass {
             mu_m3_s2: ck.positive(
                 "environment.gravity.mu_m3_s2",
@@ -395,7 +435,7 @@ fn build_gravity(ck: &Checker, g: &GravityConfig) -> Result<GravityModel, Missio
 
 fn build_target(ck: &Checker, t: &TargetConfig) -> Result<Target, MissionError> {
     Ok(Target {
-        altitude_m: 1000.0 * ck.range("target.altitude_km", t.altitude_km, 80.0, 100_000.0)?,
+        mean_altitude_m: 1000.0 * ck.range("target.altitude_km", t.altitude_km, 80.0, 100_000.0)?,
         velocity_mps: ck.positive("target.velocity_mps", t.velocity_mps)?,
         inclination_rad: ck
             .range("target.inclination_deg", t.inclination_deg, 0.0, 180.0)?
@@ -914,8 +954,8 @@ fn build_flight(
             }
         }
         let law = match &ph.law {
-            SteeringLawConfig::GravityTurn => SteeringLaw::GravityTurn,
-            SteeringLawConfig::InertialHold => SteeringLaw::InertialHold,
+            SteeringLawConfig::GravityTurn {} => SteeringLaw::GravityTurn,
+            SteeringLawConfig::InertialHold {} => SteeringLaw::InertialHold,
             SteeringLawConfig::LocalHorizontal { pitch_offset_deg } => {
                 SteeringLaw::LocalHorizontal {
                     pitch_offset_rad: ck
@@ -973,6 +1013,29 @@ fn build_integrator(
     i: &IntegratorConfig,
     o: &OutputConfig,
 ) -> Result<IntegratorSettings, MissionError> {
+    let max_time_s = ck.range(
+        "integrator.max_time_s",
+        i.max_time_s,
+        1e-3,
+        MAX_TIME_LIMIT_S,
+    )?;
+    let output_interval_s = ck.positive("output.interval_s", o.interval_s)?;
+    if max_time_s / output_interval_s > MAX_OUTPUT_ROWS {
+        return Err(ck.err(
+            "output.interval_s",
+            format!(
+                "would write more than {MAX_OUTPUT_ROWS} rows over integrator.max_time_s = \
+                 {max_time_s} s: needs >= {}, got {output_interval_s}",
+                max_time_s / MAX_OUTPUT_ROWS
+            ),
+        ));
+    }
+    if !(1..=MAX_STEPS_LIMIT).contains(&i.max_steps) {
+        return Err(ck.err(
+            "integrator.max_steps",
+            format!("must be within [1, {MAX_STEPS_LIMIT}], got {}", i.max_steps),
+        ));
+    }
     Ok(IntegratorSettings {
         method: i.method,
         step_s: ck.range("integrator.step_s", i.step_s, 1e-6, 10.0)?,
@@ -982,10 +1045,11 @@ fn build_integrator(
             1e-14,
             1e-2,
         )?,
-        max_time_s: ck.positive("integrator.max_time_s", i.max_time_s)?,
+        max_time_s,
         coast_step_s: ck.range("integrator.coast_step_s", i.coast_step_s, 1e-6, 60.0)?,
         step_3dof_s: ck.range("integrator.step_3dof_s", i.step_3dof_s, 1e-6, 60.0)?,
-        output_interval_s: ck.positive("output.interval_s", o.interval_s)?,
+        max_steps: i.max_steps,
+        output_interval_s,
     })
 }
 

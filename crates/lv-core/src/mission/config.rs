@@ -116,11 +116,14 @@ pub struct EnvironmentConfig {
 
 /// `[environment.gravity]`, selected by `model = "none" | "point_mass" | "j2"`; constants
 /// default to WGS-84 (μ, a) and EGM2008 (J2).
+///
+/// Variants without fields are written `Name {}`: serde ignores unknown keys beside the tag
+/// of a unit variant, even with `deny_unknown_fields`, and a struct variant rejects them.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GravityConfig {
     /// No gravity.
-    None,
+    None {},
     /// Point mass.
     PointMass {
         /// μ, m³/s².
@@ -147,22 +150,29 @@ impl Default for GravityConfig {
     }
 }
 
-/// `[environment.atmosphere]`, selected by `model = "none" | "us1976"`.
-#[derive(Debug, Clone, Default, Deserialize)]
+/// `[environment.atmosphere]`, selected by `model = "none" | "us1976"` (struct variants,
+/// as [`GravityConfig`], so that unknown keys are rejected).
+#[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AtmosphereConfig {
     /// Vacuum.
-    None,
+    None {},
     /// US Standard Atmosphere 1976.
-    #[default]
-    Us1976,
+    Us1976 {},
+}
+
+impl Default for AtmosphereConfig {
+    fn default() -> Self {
+        Self::Us1976 {}
+    }
 }
 
 /// `[target]`: the orbit to reach.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TargetConfig {
-    /// Insertion altitude, km.
+    /// Mean altitude of the orbit, km: its semi-major axis less the WGS-84 equatorial
+    /// radius (for a circular orbit, its radius less the equatorial radius).
     pub altitude_km: f64,
     /// Inertial velocity at insertion, m/s.
     pub velocity_mps: f64,
@@ -179,7 +189,7 @@ pub struct TargetConfig {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AccuracyConfig {
-    /// ± altitude, km.
+    /// ± altitude of the perigee and of the apogee, km (above the equatorial radius).
     pub altitude_km: f64,
     /// ± inclination, deg.
     pub inclination_deg: f64,
@@ -473,14 +483,15 @@ pub struct SteeringPhaseConfig {
     pub law: SteeringLawConfig,
 }
 
-/// An attitude law, selected by `type`.
+/// An attitude law, selected by `type` (struct variants, as [`GravityConfig`], so that
+/// unknown keys are rejected).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SteeringLawConfig {
     /// Zero angle of attack and sideslip.
-    GravityTurn,
+    GravityTurn {},
     /// Hold the inertial attitude held at the phase start.
-    InertialHold,
+    InertialHold {},
     /// Pitch above the local horizontal against time, in the target plane.
     PitchProgram {
         /// Times, s after lift-off.
@@ -517,6 +528,13 @@ pub struct IntegratorConfig {
     /// Fixed step of the 3DOF model (no attitude or actuator dynamics to resolve), s.
     #[serde(default = "default_step_3dof_s")]
     pub step_3dof_s: f64,
+    /// Most integration steps one flight may take (it ends `diverged` after them).
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_max_steps() -> u64 {
+    10_000_000
 }
 
 fn default_step_3dof_s() -> f64 {
@@ -585,6 +603,7 @@ impl Default for IntegratorConfig {
             max_time_s: default_max_time_s(),
             coast_step_s: default_coast_step_s(),
             step_3dof_s: default_step_3dof_s(),
+            max_steps: default_max_steps(),
         }
     }
 }

@@ -12,6 +12,7 @@ mod write;
 pub use build::{
     AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, InitialState, IntegratorSettings,
     Mission, Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target, VariableMassTerms,
+    MAX_OUTPUT_ROWS, MAX_STEPS_LIMIT, MAX_TIME_LIMIT_S,
 };
 pub use config::MissionConfig;
 
@@ -97,6 +98,9 @@ pub struct MissionDocument {
     /// and every case sees the same version of it.
     tables: TableCache,
 }
+
+/// A table a relocated document needs written beside it: (its path, its text).
+pub type TableToWrite = (PathBuf, Arc<str>);
 
 /// A named parameter of a mission, as listed for the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -285,6 +289,66 @@ impl MissionDocument {
         })
     }
 
+    /// The tables this document names, as (key path, path as written): every stage's
+    /// `aero.table_csv`, `motor.thrust_shape.csv` and `mass_model.csv`.
+    pub fn table_fields(&self) -> Vec<(KeyPath, String)> {
+        let stages = self
+            .value
+            .get("vehicle")
+            .and_then(|v| v.get("stage"))
+            .and_then(toml::Value::as_array);
+        let mut out = Vec::new();
+        for (i, stage) in stages.into_iter().flatten().enumerate() {
+            for field in ["aero.table_csv", "motor.thrust_shape.csv", "mass_model.csv"] {
+                let path = format!("vehicle.stage[{i}].{field}");
+                let Ok(key) = KeyPath::parse(&path) else {
+                    continue;
+                };
+                let written = field
+                    .split('.')
+                    .try_fold(stage, |v, k| v.get(k))
+                    .and_then(toml::Value::as_str);
+                if let Some(w) = written {
+                    out.push((key, w.to_string()));
+                }
+            }
+        }
+        out
+    }
+
+    /// This document as it must be written into the folder `dir` (which must exist) to
+    /// fly there: every table path it names rewritten relative to `dir` (absolute when no
+    /// relative path leads there), and its tables read from `dir`. Tables that are not on
+    /// disk (the embedded mission's) keep their names and are returned, as (path in
+    /// `dir`, text), for the caller to write beside it.
+    pub fn relocated(&self, dir: &Path) -> Result<(Self, Vec<TableToWrite>), MissionError> {
+        let dir_abs = std::fs::canonicalize(dir).map_err(|e| MissionError {
+            source_name: self.source_name.clone(),
+            key_path: "<file>".into(),
+            reason: format!("cannot write into {}: {e}", dir.display()),
+        })?;
+        let mut moved = self.clone();
+        moved.files = FileSource::Directory(dir.to_path_buf());
+        moved.tables = TableCache::default();
+        let mut to_write = Vec::new();
+        for (key, written) in self.table_fields() {
+            match &self.files {
+                FileSource::Directory(src) => {
+                    let file = src.join(&written);
+                    let file = std::fs::canonicalize(&file).unwrap_or(file);
+                    let new = pathdiff::diff_paths(&file, &dir_abs).unwrap_or(file);
+                    key.set_text(&mut moved.value, &new.to_string_lossy())
+                        .map_err(|e| self.key_error(e))?;
+                }
+                FileSource::Embedded | FileSource::Static(_) => {
+                    let text = self.read_table(&key.to_string(), &written)?;
+                    to_write.push((dir.join(&written), text));
+                }
+            }
+        }
+        Ok((moved, to_write))
+    }
+
     /// The parsed aerodynamic grid of the CSV at `relative`, from the cache when another
     /// build of this document (or of a clone) has read it already.
     pub(crate) fn aero_grid(
@@ -414,12 +478,37 @@ mod tests {
         assert!((m.vehicle.glow_kg() - glow).abs() < 1e-9);
         assert_eq!(
             m.flight.clock_ignition_s(),
-            vec![Some(0.0), Some(62.0), Some(130.0), Some(504.61666184495255)]
+            vec![Some(0.0), Some(62.0), Some(130.0), Some(500.5554670472699)]
         );
         assert_eq!(m.sensitivity.len(), 11);
         assert!(m.estimates.len() >= 10);
         let top = m.vehicle.stages[3].x_aft_m + m.vehicle.stages[3].length_m;
         assert!((top - 16.02).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_verdict_judges_the_orbit_reached_not_the_insertion_point() {
+        // A 620 x 670 km target (mean altitude 645 km) with the paper's accuracy.
+        let a = crate::frames::wgs84::A_M;
+        let t = Target {
+            mean_altitude_m: 645e3,
+            velocity_mps: 7500.0,
+            inclination_rad: 98.0_f64.to_radians(),
+            eccentricity: 25e3 / (a + 645e3),
+            altitude_tolerance_m: 55.6e3,
+            inclination_tolerance_rad: 0.2_f64.to_radians(),
+        };
+        assert!((t.perigee_altitude_m() - 620e3).abs() < 1e-6);
+        assert!((t.apogee_altitude_m() - 670e3).abs() < 1e-6);
+        let i = t.inclination_rad;
+        assert!(t.within_limits(true, 600e3, 700e3, i));
+        // Inserted at 617 km, but on a 282 x 617 km orbit.
+        assert!(!t.within_limits(true, 282e3, 617e3, i));
+        // The right mean altitude on an eccentric orbit.
+        assert!(!t.within_limits(true, 545e3, 745e3, i));
+        // Not in orbit (suborbital, impact, diverged): never within the limits.
+        assert!(!t.within_limits(false, 620e3, 670e3, i));
+        assert!(!t.within_limits(true, 620e3, 670e3, i + 0.3_f64.to_radians()));
     }
 
     #[test]
@@ -474,7 +563,7 @@ mod tests {
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
         assert_eq!(
             changed.flight.clock_ignition_s()[3],
-            Some(504.61666184495255 + 5.0)
+            Some(500.5554670472699 + 5.0)
         );
         // A change that breaks a rule is caught by the same checks as a file.
         doc.apply(

@@ -1,0 +1,72 @@
+//! Writing a mission where it will fly: its table paths made valid from the folder it is
+//! written to ([`MissionDocument::relocated`]), and the tables that exist only inside lvs
+//! (the embedded mission's) written beside it. Shared by `lvs target --out` and Python's
+//! `Mission.to_toml(path)`.
+
+use lv_core::mission::MissionDocument;
+use lv_core::MissionError;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why a mission could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteMissionError {
+    /// The document could not be relocated or written as text.
+    #[error(transparent)]
+    Mission(#[from] MissionError),
+    /// A table the mission names already exists there with other content.
+    #[error("{0} exists with other content; the mission written beside it names it")]
+    Conflict(PathBuf),
+    /// A file could not be written.
+    #[error("cannot write {0}: {1}")]
+    Io(PathBuf, std::io::Error),
+}
+
+/// The folder a file at `path` is in (`.` for a bare file name).
+pub fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder, renamed when
+/// complete, so that no half-written file is ever left.
+pub fn write_atomically(path: &Path, text: &str) -> Result<(), WriteMissionError> {
+    let io = |e| WriteMissionError::Io(path.to_path_buf(), e);
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let partial = path.with_file_name(name);
+    let mut f = std::fs::File::create(&partial).map_err(io)?;
+    f.write_all(text.as_bytes()).map_err(io)?;
+    f.sync_all().map_err(io)?;
+    std::fs::rename(&partial, path).map_err(io)
+}
+
+/// `doc` prepared to be written as the file `path`: the folder is created, the document
+/// relocated there, and the tables it needs beside it written (a table already there with
+/// the same content is left alone). Returns the relocated document and the tables written.
+pub fn prepare(
+    doc: &MissionDocument,
+    path: &Path,
+) -> Result<(MissionDocument, Vec<PathBuf>), WriteMissionError> {
+    let dir = folder_of(path);
+    std::fs::create_dir_all(&dir).map_err(|e| WriteMissionError::Io(dir.clone(), e))?;
+    let (moved, tables) = doc.relocated(&dir)?;
+    let mut written = Vec::new();
+    for (file, text) in tables {
+        match std::fs::read_to_string(&file) {
+            Ok(existing) if existing == *text => continue,
+            Ok(_) => return Err(WriteMissionError::Conflict(file)),
+            Err(_) => {
+                if let Some(parent) = file.parent() {
+                    std::fs::create_dir_all(parent)
+                        .map_err(|e| WriteMissionError::Io(parent.to_path_buf(), e))?;
+                }
+                write_atomically(&file, &text)?;
+                written.push(file);
+            }
+        }
+    }
+    Ok((moved, written))
+}
