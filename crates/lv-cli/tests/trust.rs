@@ -301,7 +301,7 @@ fn the_summary_says_which_altitude_it_holds_and_the_nominal_meets_the_orbit_alti
     );
     let km = |v: &serde_json::Value| v.as_f64().unwrap() / 1e3;
     // The target's 741.3 km is the orbit's altitude above the equatorial radius: perigee
-    // and apogee within 0.1 km of it; the geodetic altitude at insertion (about 34 deg S)
+    // and apogee within 0.1 km of it; the geodetic altitude at insertion (at 17.9 deg N)
     // is some 2 km higher.
     for q in [
         "mean_alt_m",
