@@ -9,7 +9,7 @@
 //! increases along a trajectory.
 
 use lv_core::dynamics::Dof;
-use lv_core::flight::{fly, Flight, FlightEvent, TrajectoryRow};
+use lv_core::flight::{fly, EventKind, Flight, FlightEvent, TrajectoryRow};
 use lv_core::mission::{Mission, MissionDocument};
 use lv_core::vehicle::G0_M_S2;
 use std::path::Path;
@@ -34,11 +34,11 @@ fn happened(e: &FlightEvent, t_s: f64, after: bool) -> bool {
     e.t_s < t_s || (after && e.t_s == t_s)
 }
 
-/// The time of the first event named `name` that has happened by the row.
-fn time_of(f: &Flight, name: &str, t_s: f64, after: bool) -> Option<f64> {
+/// The time of the first event of kind `kind` that has happened by the row.
+fn time_of(f: &Flight, kind: EventKind, t_s: f64, after: bool) -> Option<f64> {
     f.events
         .iter()
-        .find(|e| e.name == name && happened(e, t_s, after))
+        .find(|e| e.kind == kind && happened(e, t_s, after))
         .map(|e| e.t_s)
 }
 
@@ -58,7 +58,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
         if k == 0 {
             Some(0.0)
         } else {
-            time_of(f, &format!("stage{}_ignition", k + 1), t, after)
+            time_of(f, EventKind::Ignition { stage: k + 1 }, t, after)
         }
     };
     let bottom = (0..v.stages.len())
@@ -67,7 +67,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
         .unwrap_or(0);
     let mut mass_kg = v.payload.mass_kg;
     if let Some(fairing) = &v.fairing {
-        if time_of(f, "fairing_jettison", t, after).is_none() {
+        if time_of(f, EventKind::FairingJettison, t, after).is_none() {
             mass_kg += fairing.properties.mass_kg;
         }
     }
@@ -78,7 +78,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
     }
     let d = &r.diagnostics;
     let stage = &v.stages[bottom];
-    let burnt_out = time_of(f, &format!("stage{}_burnout", bottom + 1), t, after).is_some();
+    let burnt_out = time_of(f, EventKind::Burnout { stage: bottom + 1 }, t, after).is_some();
     let thrust_n = match ignition(bottom) {
         Some(t0) if !burnt_out => {
             let p_pa = m.atmosphere.state_at(d.geodetic.alt_m).unwrap().pressure_pa;
@@ -151,7 +151,7 @@ fn val_every_row_holds_the_state_it_names_and_mass_never_increases() {
                 assert!(
                     rows.iter().any(|r| r.t_s == ev.t_s),
                     "{name} {dof:?}: no row at {} ({} s)",
-                    ev.name,
+                    ev.kind,
                     ev.t_s
                 );
             }

@@ -29,7 +29,7 @@ fn flight(doc: &MissionDocument, dof: Dof) -> Flight {
 fn event_time(f: &Flight, name: &str) -> f64 {
     f.events
         .iter()
-        .find(|e| e.name == name)
+        .find(|e| e.name() == name)
         .unwrap_or_else(|| panic!("no {name} in {:?}", f.events))
         .t_s
 }

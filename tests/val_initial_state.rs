@@ -84,7 +84,7 @@ fn stage_two_ignites_a_coast_after_burnout_and_the_flight_runs_to_its_end_time()
         .build()
         .unwrap();
     let f = fly(&m, FlightOptions { dof: Dof::Three });
-    let at = |name: &str| f.events.iter().find(|e| e.name == name).unwrap().t_s;
+    let at = |name: &str| f.events.iter().find(|e| e.name() == name).unwrap().t_s;
     // Depletion at m_p / ṁ = 180,000 kg / (17 MN / (360 s × 9.8066 m/s²)).
     let burnout = 180_000.0 / (17e6 / (360.0 * 9.8066));
     assert!((at("stage1_burnout") - burnout).abs() < 1e-9);
@@ -93,8 +93,8 @@ fn stage_two_ignites_a_coast_after_burnout_and_the_flight_runs_to_its_end_time()
     // Insertion at stage-2 burnout, then a coast to flight.end_time_s; no liftoff event
     // for a flight that starts in the air.
     assert!(at("insertion") < 200.0);
-    assert_eq!(f.events.last().unwrap().name, "end");
+    assert_eq!(f.events.last().unwrap().name(), "end");
     assert_eq!(f.rows.last().unwrap().t_s, 200.0);
     assert!(f.insertion.is_some());
-    assert!(f.events.iter().all(|e| e.name != "liftoff"));
+    assert!(f.events.iter().all(|e| e.name() != "liftoff"));
 }

@@ -44,7 +44,7 @@ fn val_nominal_6dof_reaches_the_target_orbit() {
             < 0.1
     );
     // Every stage separated after burning out, and the timeline is in order.
-    assert!(f.events.iter().all(|e| !e.name.contains("unburnt")));
+    assert!(f.events.iter().all(|e| !e.name().contains("unburnt")));
     assert!(f.events.windows(2).all(|w| w[0].t_s <= w[1].t_s));
 }
 
@@ -55,7 +55,7 @@ fn val_3dof_and_6dof_nominal_trajectories_agree() {
     // 15 km and 40 m/s at insertion, 0.5 km and 10 m/s at stage-1 burnout.
     let (_, f3) = nominal(Dof::Three);
     let (_, f6) = nominal(Dof::Six);
-    let at = |f: &Flight, name: &str| f.events.iter().find(|e| e.name == name).unwrap().clone();
+    let at = |f: &Flight, name: &str| f.events.iter().find(|e| e.name() == name).unwrap().clone();
     let (b3, b6) = (at(&f3, "stage1_burnout"), at(&f6, "stage1_burnout"));
     assert!(
         (b3.alt_geodetic_m - b6.alt_geodetic_m).abs() < 500.0,

@@ -35,15 +35,7 @@ type FlightData<'py> = (
 
 /// The model of `dof` (3 or 6).
 pub fn parse_dof(dof: u8) -> PyResult<Dof> {
-    match dof {
-        3 => Ok(Dof::Three),
-        6 => Ok(Dof::Six),
-        other => Err(mission_error(
-            "<call>",
-            "dof",
-            &format!("must be 3 or 6, got {other}"),
-        )),
-    }
+    Dof::from_count(dof).map_err(|reason| mission_error("<call>", "dof", &reason))
 }
 
 impl Mission {
@@ -219,8 +211,7 @@ impl Mission {
         let dof = parse_dof(dof)?;
         let mission = self.doc.build().map_err(from_mission)?;
         let flight = py.allow_threads(|| fly(&mission, FlightOptions { dof }));
-        let dof_name = if dof == Dof::Six { "6dof" } else { "3dof" };
-        let summary = summary_json(&mission, &flight, dof_name).to_string();
+        let summary = summary_json(&mission, &flight, dof).to_string();
         let n = flight.rows.len();
         let t_s: Vec<f64> = flight.rows.iter().map(|r| r.t_s).collect();
         let phase: Vec<String> = flight.rows.iter().map(|r| r.phase.to_string()).collect();

@@ -34,8 +34,8 @@ enum Command {
         /// Mission TOML file.
         mission: Option<PathBuf>,
         /// Degrees of freedom: 6 (rigid body with autopilot) or 3 (point mass).
-        #[arg(long, default_value_t = 6)]
-        dof: u8,
+        #[arg(long, default_value = "6", value_parser = commands::parse_dof)]
+        dof: lv_core::dynamics::Dof,
         /// Output folder.
         #[arg(long, default_value = "lvs-output")]
         out: PathBuf,
@@ -113,8 +113,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Degrees of freedom of the flights: 6 or 3.
-        #[arg(long, default_value_t = 6)]
-        dof: u8,
+        #[arg(long, default_value = "6", value_parser = commands::parse_dof)]
+        dof: lv_core::dynamics::Dof,
         /// NAME=VALUE changes applied before targeting (and kept in the tuned mission).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,

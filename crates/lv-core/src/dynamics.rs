@@ -34,6 +34,31 @@ pub enum Dof {
     Six,
 }
 
+impl Dof {
+    /// The model of `count` degrees of freedom (`--dof 3`, `dof=6`); the reason otherwise.
+    pub fn from_count(count: u8) -> Result<Self, String> {
+        match count {
+            3 => Ok(Self::Three),
+            6 => Ok(Self::Six),
+            other => Err(format!("must be 3 or 6, got {other}")),
+        }
+    }
+
+    /// The name outputs use: `3dof` or `6dof` (`summary.json`'s `dof`, reports).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Three => "3dof",
+            Self::Six => "6dof",
+        }
+    }
+}
+
+impl std::fmt::Display for Dof {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The state, unpacked: indices 0–2 `r_ecef` (m), 3–5 `v_ecef` (m/s, Earth-relative),
 /// 6–9 `q_body_from_ecef` (w, x, y, z), 10–12 body rate relative to inertial space in body
 /// axes (rad/s), 13–14 nozzle deflection (pitch, yaw; rad).

@@ -53,11 +53,78 @@ impl FlightStatus {
     }
 }
 
+/// What happened at an event, with its data; stage and phase numbers are 1-based, as in
+/// the outputs. [`std::fmt::Display`] gives the name `summary.json` and the terminal show.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EventKind {
+    /// The thrust exceeded the weight on the pad (`liftoff`).
+    Liftoff,
+    /// The pitch-over manoeuvre began (`pitchover_start`).
+    PitchoverStart,
+    /// The pitch-over manoeuvre ended (`pitchover_end`).
+    PitchoverEnd,
+    /// A `[[flight.steering]]` phase began (`steering_phase_N`).
+    SteeringPhase {
+        /// Phase number, from 1.
+        phase: usize,
+    },
+    /// A stage ignited (`stageN_ignition`).
+    Ignition {
+        /// Stage number, from 1.
+        stage: usize,
+    },
+    /// A stage separated (`stageN_separation`, or `stageN_separation_with_X_kg_unburnt`
+    /// when it still held propellant).
+    Separation {
+        /// Stage number, from 1.
+        stage: usize,
+        /// Propellant it took with it, kg.
+        unburnt_kg: f64,
+    },
+    /// A stage's motor burnt out (`stageN_burnout`).
+    Burnout {
+        /// Stage number, from 1.
+        stage: usize,
+    },
+    /// The fairing was jettisoned (`fairing_jettison`).
+    FairingJettison,
+    /// The radial velocity changed sign from up to down (`apogee`).
+    Apogee,
+    /// The vehicle reached the ground (`impact`).
+    Impact,
+    /// The last stage burnt out: the insertion record (`insertion`).
+    Insertion,
+    /// The flight reached `flight.end_time_s` (`end`).
+    End,
+}
+
+impl std::fmt::Display for EventKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::Liftoff => f.write_str("liftoff"),
+            Self::PitchoverStart => f.write_str("pitchover_start"),
+            Self::PitchoverEnd => f.write_str("pitchover_end"),
+            Self::SteeringPhase { phase } => write!(f, "steering_phase_{phase}"),
+            Self::Ignition { stage } => write!(f, "stage{stage}_ignition"),
+            Self::Separation { stage, unburnt_kg } if unburnt_kg > 1e-6 => {
+                write!(f, "stage{stage}_separation_with_{unburnt_kg:.1}_kg_unburnt")
+            }
+            Self::Separation { stage, .. } => write!(f, "stage{stage}_separation"),
+            Self::Burnout { stage } => write!(f, "stage{stage}_burnout"),
+            Self::FairingJettison => f.write_str("fairing_jettison"),
+            Self::Apogee => f.write_str("apogee"),
+            Self::Impact => f.write_str("impact"),
+            Self::Insertion => f.write_str("insertion"),
+            Self::End => f.write_str("end"),
+        }
+    }
+}
+
 /// One event of the timeline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlightEvent {
-    /// What happened (`liftoff`, `stage2_ignition`, `stage1_separation`, …).
-    pub name: String,
+    /// What happened.
+    pub kind: EventKind,
     /// Mission time, s.
     pub t_s: f64,
     /// Geodetic altitude, m.
@@ -66,6 +133,13 @@ pub struct FlightEvent {
     pub v_rel_mps: f64,
     /// Inertial speed, m/s.
     pub v_inertial_mps: f64,
+}
+
+impl FlightEvent {
+    /// The event's name in the outputs (`stage2_ignition`, …).
+    pub fn name(&self) -> String {
+        self.kind.to_string()
+    }
 }
 
 /// One trajectory sample, in SI and rad (the CSV writer converts at the edge).
@@ -410,7 +484,7 @@ impl<'m> Simulation<'m> {
         let (_, d0) = derivative(&self.context(), 0.0, &self.x)?;
         if self.on_pad && d0.thrust_minus_weight_n > 0.0 {
             self.on_pad = false;
-            self.record_event("liftoff")?;
+            self.record_event(EventKind::Liftoff)?;
         }
         let mut current = derivative(&self.context(), self.t_s, &self.x)?;
         self.rows.push(self.row_with(current.1));
@@ -584,15 +658,15 @@ impl<'m> Simulation<'m> {
         match c {
             Condition::Liftoff => {
                 self.on_pad = false;
-                self.record_event("liftoff")
+                self.record_event(EventKind::Liftoff)
             }
             Condition::FairingAltitude(_) | Condition::FairingQbar(_) => {
                 self.fairing_on = false;
-                self.record_event("fairing_jettison")
+                self.record_event(EventKind::FairingJettison)
             }
-            Condition::Apogee => self.record_event("apogee"),
+            Condition::Apogee => self.record_event(EventKind::Apogee),
             Condition::Impact => {
-                self.record_event("impact")?;
+                self.record_event(EventKind::Impact)?;
                 self.status = Some(FlightStatus::Impact);
                 Ok(())
             }
@@ -621,15 +695,11 @@ impl<'m> Simulation<'m> {
             let at = self.schedule.partition_point(|e| e.0 < burnout);
             self.schedule.insert(at, (burnout, Scheduled::Burnout(k)));
         }
-        if unburnt > 1e-6 {
-            self.record_event(&format!(
-                "stage{}_separation_with_{unburnt:.1}_kg_unburnt",
-                below + 1
-            ))?;
-        } else {
-            self.record_event(&format!("stage{}_separation", below + 1))?;
-        }
-        self.record_event(&format!("stage{}_ignition", k + 1))
+        self.record_event(EventKind::Separation {
+            stage: below + 1,
+            unburnt_kg: unburnt,
+        })?;
+        self.record_event(EventKind::Ignition { stage: k + 1 })
     }
 
     /// Enters steering phase `i`.
@@ -638,20 +708,20 @@ impl<'m> Simulation<'m> {
         self.mode = self
             .guidance
             .mode_for(&self.mission.flight.steering[i].law, self.t_s, &q);
-        self.record_event(&format!("steering_phase_{}", i + 1))
+        self.record_event(EventKind::SteeringPhase { phase: i + 1 })
     }
 
     fn apply_scheduled(&mut self, s: Scheduled) -> Result<(), FlightError> {
         match s {
             Scheduled::PitchoverStart => {
                 self.mode = GuidanceMode::Pitchover;
-                self.record_event("pitchover_start")
+                self.record_event(EventKind::PitchoverStart)
             }
             Scheduled::PitchoverEnd => {
                 if self.mode == GuidanceMode::Pitchover {
                     self.mode = GuidanceMode::GravityTurn;
                 }
-                self.record_event("pitchover_end")?;
+                self.record_event(EventKind::PitchoverEnd)?;
                 match self.deferred_steering.take() {
                     Some(i) => self.start_steering(i),
                     None => Ok(()),
@@ -667,7 +737,7 @@ impl<'m> Simulation<'m> {
                 if self.active == Some(k) {
                     self.active_burning = false;
                 }
-                self.record_event(&format!("stage{}_burnout", k + 1))?;
+                self.record_event(EventKind::Burnout { stage: k + 1 })?;
                 if k + 1 == self.mission.vehicle.stages.len() {
                     self.insert()?;
                 }
@@ -686,14 +756,14 @@ impl<'m> Simulation<'m> {
                 Ok(())
             }
             Scheduled::End => {
-                self.record_event("end")?;
+                self.record_event(EventKind::End)?;
                 self.status = Some(self.insertion_status.take().unwrap_or(FlightStatus::Ended));
                 Ok(())
             }
             Scheduled::FairingTime => {
                 if self.fairing_on {
                     self.fairing_on = false;
-                    self.record_event("fairing_jettison")?;
+                    self.record_event(EventKind::FairingJettison)?;
                 }
                 Ok(())
             }
@@ -717,7 +787,7 @@ impl<'m> Simulation<'m> {
                 .asin(),
             elements,
         });
-        self.record_event("insertion")?;
+        self.record_event(EventKind::Insertion)?;
         let status = if elements.perigee_altitude_m() > 100_000.0 {
             FlightStatus::Orbit
         } else {
@@ -754,11 +824,11 @@ impl<'m> Simulation<'m> {
 
     /// Adds an event to the timeline (its trajectory row is written by the main loop,
     /// after every event at this time has been applied).
-    fn record_event(&mut self, name: &str) -> Result<(), FlightError> {
+    fn record_event(&mut self, kind: EventKind) -> Result<(), FlightError> {
         let s = RigidBodyState::unpack(&self.x);
         let v_inertial_ecef = s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
         self.events.push(FlightEvent {
-            name: name.to_string(),
+            kind,
             t_s: self.t_s,
             alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
             v_rel_mps: s.v_ecef.norm(),

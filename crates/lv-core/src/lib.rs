@@ -8,6 +8,8 @@
 //! Data flows one way: a mission file ([`mission::MissionConfig`], serde) is checked by
 //! [`mission::MissionConfig::build`] into validated runtime models ([`mission::Mission`]).
 
+#![warn(missing_docs)]
+
 pub mod control;
 pub mod dynamics;
 pub mod environment;

@@ -93,7 +93,7 @@ pub fn trajectory_line(r: &TrajectoryRow) -> String {
 }
 
 /// The summary record (also what the Python API returns as `flight.summary`).
-pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
+pub fn summary_json(mission: &Mission, flight: &Flight, dof: lv_core::dynamics::Dof) -> Value {
     let insertion = flight.insertion.as_ref().map(|i| {
         let e = &i.elements;
         json!({
@@ -138,11 +138,11 @@ pub fn summary_json(mission: &Mission, flight: &Flight, dof: &str) -> Value {
     };
     json!({
         "mission": mission.name,
-        "dof": dof,
+        "dof": dof.name(),
         "status": flight.status.name(),
         "reason": reason,
         "events": flight.events.iter().map(|e| json!({
-            "name": e.name, "t_s": e.t_s, "alt_geodetic_m": e.alt_geodetic_m,
+            "name": e.name(), "t_s": e.t_s, "alt_geodetic_m": e.alt_geodetic_m,
             "v_rel_mps": e.v_rel_mps, "v_inertial_mps": e.v_inertial_mps,
         })).collect::<Vec<_>>(),
         "max_qbar_pa": flight.max_qbar.0,

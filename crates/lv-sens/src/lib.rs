@@ -18,6 +18,8 @@
 //!   [`retarget`]: a study's cases each flown open loop and then re-targeted
 //!   (`lvs sweep --retarget`).
 
+#![warn(missing_docs)]
+
 pub mod cases;
 pub mod executor;
 pub mod flight_output;

@@ -591,8 +591,7 @@ impl Targeted {
             format!("{NOTE_WORD} the free values below were found by `{how}`"),
             format!(
                 "{NOTE_WORD} ({} flights, {}); from the start values:",
-                flights,
-                dof_name(problem.dof)
+                flights, problem.dof
             ),
         ];
         for ((f, s), x) in problem.free.iter().zip(start).zip(&self.solution.x) {
@@ -616,13 +615,6 @@ impl Targeted {
 
 /// First word of the note lines `lvs target` writes (earlier ones are replaced).
 const NOTE_WORD: &str = "lvs-target:";
-
-fn dof_name(dof: Dof) -> &'static str {
-    match dof {
-        Dof::Six => "6DOF",
-        Dof::Three => "3DOF",
-    }
-}
 
 /// The goal quantities of an insertion record (the eccentricity as e, not e·cos ν).
 pub fn insertion_values(i: &InsertionRecord) -> impl Fn(GoalQuantity) -> f64 + '_ {

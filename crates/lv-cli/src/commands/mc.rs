@@ -71,8 +71,7 @@ pub fn run(
         }
     };
     let table = StudyTable::read(&outcome.path)?;
-    let dof_name = if flags.dof == 3 { "3dof" } else { "6dof" };
-    let mut summary = summarize(&table, &study, &mission.name, dof_name)?;
+    let mut summary = summarize(&table, &study, &mission.name, flags.dof.name())?;
     if let Some(p) = &problem {
         summary["retarget"] = summarize_retarget(&table, p)?;
     }

@@ -16,6 +16,14 @@ use lv_core::mission::{MissionDocument, DEFAULT_MISSION_NAME};
 use lv_core::MissionError;
 use std::path::Path;
 
+/// `--dof N`: the model of N degrees of freedom (clap reports a bad value, exit code 2).
+pub fn parse_dof(text: &str) -> Result<lv_core::dynamics::Dof, String> {
+    let count: u8 = text
+        .parse()
+        .map_err(|_| format!("must be 3 or 6, got {text}"))?;
+    lv_core::dynamics::Dof::from_count(count)
+}
+
 /// The mission document named on the command line, or the embedded default.
 pub fn load_document(path: Option<&Path>) -> Result<MissionDocument, MissionError> {
     match path {

@@ -42,21 +42,15 @@ pub fn apply_sets(doc: &mut lv_core::mission::MissionDocument, sets: &[String]) 
 
 pub fn run(
     path: Option<&Path>,
-    dof: u8,
+    dof: Dof,
     out_dir: &Path,
     sets: &[String],
     plot: bool,
 ) -> Result<()> {
-    let dof = match dof {
-        3 => Dof::Three,
-        6 => Dof::Six,
-        other => return Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
-    };
     let mut doc = super::load_document(path)?;
     apply_sets(&mut doc, sets)?;
     let mission = doc.build()?;
     let flight = fly(&mission, FlightOptions { dof });
-    let dof_name = if dof == Dof::Six { "6dof" } else { "3dof" };
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
     write_atomically(&out_dir.join("trajectory.csv"), |w| {
@@ -66,7 +60,7 @@ pub fn run(
         }
         Ok(())
     })?;
-    let summary = summary_json(&mission, &flight, dof_name);
+    let summary = summary_json(&mission, &flight, dof);
     write_atomically(&out_dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
@@ -75,7 +69,7 @@ pub fn run(
         &mut io::stdout().lock(),
         &mission,
         &flight,
-        dof_name,
+        dof,
         out_dir,
         path,
     )?;
@@ -106,7 +100,7 @@ fn print_summary(
     out: &mut dyn Write,
     m: &lv_core::mission::Mission,
     f: &lv_core::flight::Flight,
-    dof: &str,
+    dof: Dof,
     out_dir: &Path,
     path: Option<&Path>,
 ) -> io::Result<()> {
@@ -125,15 +119,15 @@ fn print_summary(
     }
     writeln!(
         out,
-        "\n{:>9}  {:<44} {:>10} {:>10} {:>10}",
-        "t_s", "event", "alt_km", "v_rel_mps", "v_in_mps"
+        "\n{:>9}  {:<44} {:>11} {:>10} {:>10}",
+        "t_s", "event", "geod_alt_km", "v_rel_mps", "v_in_mps"
     )?;
     for e in &f.events {
         writeln!(
             out,
-            "{:>9.2}  {:<44} {:>10.2} {:>10.1} {:>10.1}",
+            "{:>9.2}  {:<44} {:>11.2} {:>10.1} {:>10.1}",
             e.t_s,
-            e.name,
+            e.name(),
             e.alt_geodetic_m / 1e3,
             e.v_rel_mps,
             e.v_inertial_mps

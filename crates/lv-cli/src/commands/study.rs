@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone)]
 pub struct StudyFlags {
     /// Degrees of freedom: 6 or 3.
-    #[arg(long, default_value_t = 6)]
-    pub dof: u8,
+    #[arg(long, default_value = "6", value_parser = super::parse_dof)]
+    pub dof: Dof,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -87,11 +87,7 @@ impl RetargetFlags {
 impl StudyFlags {
     /// The nominal document with `--set` applied, and the executor options.
     pub fn prepare(&self, mission: Option<&Path>) -> Result<(MissionDocument, ExecutorOptions)> {
-        let dof = match self.dof {
-            3 => Dof::Three,
-            6 => Dof::Six,
-            other => return Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
-        };
+        let dof = self.dof;
         let mut doc = super::load_document(mission)?;
         super::run::apply_sets(&mut doc, &self.set)?;
         Ok((

@@ -21,18 +21,9 @@ pub struct TargetArgs<'a> {
     /// `--out`.
     pub out: Option<&'a Path>,
     /// `--dof`.
-    pub dof: u8,
+    pub dof: Dof,
     /// `--set`.
     pub sets: &'a [String],
-}
-
-/// The degrees of freedom of `--dof`.
-pub fn parse_dof(dof: u8) -> Result<Dof> {
-    match dof {
-        3 => Ok(Dof::Three),
-        6 => Ok(Dof::Six),
-        other => Err(BadInput(format!("--dof must be 3 or 6, got {other}")).into()),
-    }
 }
 
 /// `--goal radial_alt_m=741300+-50,ecc=0,inclination_deg`: quantity, optional value, optional
@@ -78,7 +69,7 @@ pub fn parse_free(text: &str) -> Vec<String> {
 }
 
 pub fn run(a: TargetArgs) -> Result<()> {
-    let dof = parse_dof(a.dof)?;
+    let dof = a.dof;
     let mut doc = super::load_document(a.mission)?;
     super::run::apply_sets(&mut doc, a.sets)?;
     let overrides = Overrides {
@@ -94,8 +85,7 @@ pub fn run(a: TargetArgs) -> Result<()> {
             writeln!(
                 out,
                 "\ngoals met in {} flights ({})",
-                t.solution.evaluations,
-                if dof == Dof::Six { "6DOF" } else { "3DOF" }
+                t.solution.evaluations, dof
             )?;
             let start = &t.solution.iterations[0].x;
             for ((f, s), x) in problem.free.iter().zip(start).zip(&t.solution.x) {
@@ -176,8 +166,8 @@ fn command_line(a: &TargetArgs) -> String {
     if let Some(g) = a.goals {
         s += &format!(" --goal {g}");
     }
-    if a.dof != 6 {
-        s += &format!(" --dof {}", a.dof);
+    if a.dof == Dof::Three {
+        s += " --dof 3";
     }
     s
 }
