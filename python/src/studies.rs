@@ -233,7 +233,7 @@ pub fn evaluate<'py>(
                         values[(r.index, j)] = v;
                     }
                 }
-                status.push(r.status.clone());
+                status.push(r.status.to_string());
                 Ok(())
             })
             .map(|()| (values, status))

@@ -5,6 +5,7 @@
 //! Key paths are dotted, with zero-based indices as in error messages:
 //! `vehicle.stage[3].motor.isp_vac_s` is stage 4's Isp.
 
+use crate::mission::config::IgnitionTrigger;
 use serde::Deserialize;
 use std::fmt;
 use toml::Value;
@@ -78,6 +79,16 @@ impl NamedParam {
         Self::ALL.into_iter().find(|p| p.name() == name)
     }
 
+    /// How a change is applied to the field.
+    pub fn change_rule(self) -> ChangeRule {
+        match self {
+            Self::Stage1Isp | Self::Stage2Isp | Self::Stage3Isp | Self::Stage4Isp => {
+                ChangeRule::Percent
+            }
+            _ => ChangeRule::Add,
+        }
+    }
+
     /// Unit of the change.
     pub fn unit(self) -> &'static str {
         match self {
@@ -147,13 +158,18 @@ impl NamedParam {
                             format!("no [[flight.ignition]] with stage = {stage}"),
                         )
                     })?;
-                // The field of the entry's rule: a clock time, or the offset from apogee.
-                let field = match entries[index].get("trigger").and_then(Value::as_str) {
-                    Some("apogee") => "apogee_offset_s",
-                    Some("after_burnout") => "burnout_delay_s",
-                    _ => "time_s",
+                // The field of the entry's rule: a clock time, an offset from apogee, a
+                // coast after burnout (the file's serde mapping reads the trigger).
+                let trigger = match entries[index].get("trigger") {
+                    None => IgnitionTrigger::default(),
+                    Some(v) => IgnitionTrigger::deserialize(v.clone()).map_err(|e| {
+                        ParamError::new(
+                            &format!("flight.ignition[{index}].trigger"),
+                            e.to_string().trim(),
+                        )
+                    })?,
                 };
-                format!("flight.ignition[{index}].{field}")
+                format!("flight.ignition[{index}].{}", trigger.time_field())
             }
         };
         KeyPath::parse(&text)
@@ -162,11 +178,20 @@ impl NamedParam {
     /// The field's value after a change `delta` from `nominal` (both in the field's units
     /// except for Isp, where `delta` is per cent).
     pub fn changed_value(self, nominal: f64, delta: f64) -> f64 {
-        match self.unit() {
-            "%" => nominal * (1.0 + delta / 100.0),
-            _ => nominal + delta,
+        match self.change_rule() {
+            ChangeRule::Percent => nominal * (1.0 + delta / 100.0),
+            ChangeRule::Add => nominal + delta,
         }
     }
+}
+
+/// How a named parameter's change from nominal is applied to its field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChangeRule {
+    /// The change is added to the field, in the field's unit.
+    Add,
+    /// The change is a per cent of the field's nominal value.
+    Percent,
 }
 
 impl fmt::Display for NamedParam {
@@ -422,9 +447,9 @@ impl Dispersion {
     pub fn column_name(&self) -> String {
         match &self.param {
             Parameter::Named(p) => {
-                let unit = match p.unit() {
-                    "%" => "pct",
-                    u => u,
+                let unit = match p.change_rule() {
+                    ChangeRule::Percent => "pct",
+                    ChangeRule::Add => p.unit(),
                 };
                 format!("{}_delta_{unit}", p.name())
             }

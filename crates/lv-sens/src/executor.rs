@@ -148,7 +148,7 @@ pub fn invalid(case: &Case, reason: String) -> CaseRecord {
         label: case.label.clone(),
         values: vec![f64::NAN; deltas.len()],
         deltas,
-        status: "invalid".into(),
+        status: crate::record::CaseStatus::Invalid,
         reason,
         insertion: None,
         target: None,

@@ -79,6 +79,55 @@ impl InsertionRecord {
     }
 }
 
+/// How a case ended: its flight's status, or `invalid` when it could not be built. The
+/// [`std::fmt::Display`] name is the `status` column of `sweep.csv` and `mc.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseStatus {
+    /// The flight reached orbit.
+    Orbit,
+    /// Final-stage burnout with a perigee below 100 km.
+    Suborbital,
+    /// The vehicle reached the ground before insertion.
+    Impact,
+    /// The flight reached `flight.end_time_s`.
+    Ended,
+    /// The flight could not continue (the record's reason says why).
+    Diverged,
+    /// The case's mission could not be built (the record's reason says why).
+    Invalid,
+}
+
+impl CaseStatus {
+    /// The status of a flight.
+    pub fn of(status: &FlightStatus) -> Self {
+        match status {
+            FlightStatus::Orbit => Self::Orbit,
+            FlightStatus::Suborbital => Self::Suborbital,
+            FlightStatus::Impact => Self::Impact,
+            FlightStatus::Ended => Self::Ended,
+            FlightStatus::Diverged { .. } => Self::Diverged,
+        }
+    }
+
+    /// The name in the study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Invalid => "invalid",
+            Self::Orbit => FlightStatus::Orbit.name(),
+            Self::Suborbital => FlightStatus::Suborbital.name(),
+            Self::Impact => FlightStatus::Impact.name(),
+            Self::Ended => FlightStatus::Ended.name(),
+            Self::Diverged => "diverged",
+        }
+    }
+}
+
+impl std::fmt::Display for CaseStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The result of one case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseRecord {
@@ -90,8 +139,8 @@ pub struct CaseRecord {
     pub deltas: Vec<f64>,
     /// The changed fields' values (NaN where a change could not be applied).
     pub values: Vec<f64>,
-    /// `orbit`, `suborbital`, `impact`, `diverged` or `invalid`.
-    pub status: String,
+    /// How it ended.
+    pub status: CaseStatus,
     /// Why, when the case failed.
     pub reason: String,
     /// Insertion quantities, when the last stage burnt out.
@@ -119,7 +168,7 @@ impl CaseRecord {
             label,
             deltas,
             values,
-            status: f.status.name().to_string(),
+            status: CaseStatus::of(&f.status),
             reason,
             insertion: InsertionRecord::from_flight(f),
             target,
@@ -153,7 +202,7 @@ pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
     let d_alt_m = i.alt_geodetic_m - nominal.alt_geodetic_m;
     let within_limits = r.target.is_some_and(|t| {
         t.within_limits(
-            r.status == FlightStatus::Orbit.name(),
+            r.status == CaseStatus::Orbit,
             i.perigee_alt_m,
             i.apogee_alt_m,
             i.inclination_deg.to_radians(),
@@ -273,12 +322,12 @@ mod tests {
             apogee_alt_m: 741.3e3,
             ecc: 0.0,
         };
-        let case = |status: &str, perigee_alt_m: f64| CaseRecord {
+        let case = |status: CaseStatus, perigee_alt_m: f64| CaseRecord {
             index: 1,
             label: "x".into(),
             deltas: vec![1.0],
             values: vec![1.0],
-            status: status.into(),
+            status,
             reason: String::new(),
             insertion: Some(InsertionRecord {
                 perigee_alt_m,
@@ -291,11 +340,15 @@ mod tests {
                 .unwrap()
                 .within_limits
         };
-        assert!(within("orbit", 741.3e3));
+        assert!(within(CaseStatus::Orbit, 741.3e3));
         // The insertion altitude is the target's, the perigee is not (nor is the status).
-        assert!(!within("orbit", 318e3));
-        assert!(!within("suborbital", 741.3e3));
+        assert!(!within(CaseStatus::Orbit, 318e3));
+        assert!(!within(CaseStatus::Suborbital, 741.3e3));
         // The row says so too.
-        assert!(csv_row(&case("suborbital", 741.3e3), Some(&nominal)).contains(",false,"));
+        let row = csv_row(&case(CaseStatus::Suborbital, 741.3e3), Some(&nominal));
+        assert!(
+            row.contains(",suborbital,") && row.contains(",false,"),
+            "{row}"
+        );
     }
 }

@@ -70,14 +70,18 @@ fn failing_cases_in_the_middle_leave_every_other_row_intact() {
     )];
     let (csv, records) = sweep_csv(&sweeps, 2);
     assert_eq!(records.len(), 4, "{csv}");
-    assert_eq!(records[2].status, "invalid");
+    assert_eq!(records[2].status, lv_sens::record::CaseStatus::Invalid);
     assert!(
         records[2].reason.contains("flight.pitchover.end_s"),
         "{}",
         records[2].reason
     );
     for i in [0, 1, 3] {
-        assert_eq!(records[i].status, "orbit", "{csv}");
+        assert_eq!(
+            records[i].status,
+            lv_sens::record::CaseStatus::Orbit,
+            "{csv}"
+        );
         assert!(records[i].insertion.is_some());
     }
     // Neighbours are exactly what they are when run alone.

@@ -461,6 +461,17 @@ pub enum IgnitionTrigger {
     AfterBurnout,
 }
 
+impl IgnitionTrigger {
+    /// The `[[flight.ignition]]` field that holds this rule's time.
+    pub fn time_field(self) -> &'static str {
+        match self {
+            Self::Clock => "time_s",
+            Self::Apogee => "apogee_offset_s",
+            Self::AfterBurnout => "burnout_delay_s",
+        }
+    }
+}
+
 /// `[flight.fairing_jettison]`: the first condition met.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
