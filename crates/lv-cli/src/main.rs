@@ -49,32 +49,7 @@ enum Command {
     },
     /// One-at-a-time sensitivity sweep (the paper's Section 4): writes sweep.csv.
     #[command(after_help = error::EXIT_CODES_HELP)]
-    Sweep {
-        /// Mission TOML file.
-        mission: Option<PathBuf>,
-        /// Parameter to sweep: a name from `lvs params` or a key path.
-        #[arg(long)]
-        param: Option<String>,
-        /// Sweep every named parameter over its default range.
-        #[arg(long)]
-        all: bool,
-        /// First change from nominal, in the parameter's unit.
-        #[arg(long, allow_negative_numbers = true)]
-        from: Option<f64>,
-        /// Last change from nominal.
-        #[arg(long, allow_negative_numbers = true)]
-        to: Option<f64>,
-        /// Number of points (default: the mission's, 21).
-        #[arg(long)]
-        steps: Option<usize>,
-        /// Explicit changes, comma-separated.
-        #[arg(long, allow_hyphen_values = true)]
-        values: Option<String>,
-        #[command(flatten)]
-        retarget: commands::study::RetargetFlags,
-        #[command(flatten)]
-        study: commands::study::StudyFlags,
-    },
+    Sweep(commands::sweep::SweepArgs),
     /// Monte Carlo dispersions drawn from the mission's [dispersions]: writes mc.csv and
     /// mc_summary.json.
     #[command(after_help = error::EXIT_CODES_HELP)]
@@ -96,29 +71,7 @@ enum Command {
     /// insertion meets the goals (the mission's [targeting] when --free / --goal are not
     /// given), and write the tuned mission with --out.
     #[command(after_help = error::EXIT_CODES_HELP)]
-    Target {
-        /// Mission TOML file.
-        mission: Option<PathBuf>,
-        /// Free parameters, comma-separated: names from `lvs params` or key paths, each with
-        /// bounds in [targeting.bounds].
-        #[arg(long)]
-        free: Option<String>,
-        /// Goals, comma-separated QUANTITY[=VALUE[+-TOL]]: alt_geodetic_m, radial_alt_m,
-        /// mean_alt_m, v_inertial_mps, gamma_inertial_deg, inclination_deg, ecc,
-        /// perigee_alt_m, apogee_alt_m (orbit altitudes above the equatorial radius; value
-        /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005, 100 m).
-        #[arg(long, allow_hyphen_values = true)]
-        goal: Option<String>,
-        /// Write the tuned mission here (comments kept, tuned values marked).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Degrees of freedom of the flights: 6 or 3.
-        #[arg(long, default_value = "6", value_parser = commands::parse_dof)]
-        dof: lv_core::dynamics::Dof,
-        /// NAME=VALUE changes applied before targeting (and kept in the tuned mission).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-    },
+    Target(commands::target::TargetArgs),
     /// Fly a verification suite and compare with its reference tools: `lvs verify nesc`
     /// (NASA's 6DOF check cases); writes nesc_comparison.csv.
     #[command(after_help = error::EXIT_CODES_HELP)]
@@ -192,27 +145,7 @@ fn main() -> ExitCode {
             plot,
         } => commands::run::run(mission.as_deref(), dof, &out, &set, plot),
         Command::Site { mission } => commands::site::run(mission.as_deref()),
-        Command::Sweep {
-            mission,
-            param,
-            all,
-            from,
-            to,
-            steps,
-            values,
-            retarget,
-            study,
-        } => commands::sweep::run(commands::sweep::SweepArgs {
-            mission: mission.as_deref(),
-            param: param.as_deref(),
-            all,
-            from,
-            to,
-            steps,
-            values: values.as_deref(),
-            retarget: &retarget,
-            study: &study,
-        }),
+        Command::Sweep(args) => commands::sweep::run(&args),
         Command::Mc {
             mission,
             samples,
@@ -220,21 +153,7 @@ fn main() -> ExitCode {
             retarget,
             study,
         } => commands::mc::run(mission.as_deref(), samples, seed, &retarget, &study),
-        Command::Target {
-            mission,
-            free,
-            goal,
-            out,
-            dof,
-            set,
-        } => commands::target::run(commands::target::TargetArgs {
-            mission: mission.as_deref(),
-            free: free.as_deref(),
-            goals: goal.as_deref(),
-            out: out.as_deref(),
-            dof,
-            sets: &set,
-        }),
+        Command::Target(args) => commands::target::run(&args),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
         Command::Plot { dir, mission } => commands::plot::run(&dir, mission.as_deref()),
         Command::Report { dir, mission } => commands::plot::report(&dir, mission.as_deref()),

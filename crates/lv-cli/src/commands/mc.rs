@@ -1,8 +1,9 @@
 //! `lvs mc`: Monte Carlo dispersions from the mission's `[dispersions]`; writes `mc.csv`
 //! (one row per sample, sample 0 the nominal) and `mc_summary.json`.
 
-use super::study::{RetargetFlags, StudyFlags, StudyTable};
+use super::study::{RetargetFlags, StudyFlags};
 use crate::output::write_atomically;
+use crate::output::StudyTable;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::params::Distribution;

@@ -59,11 +59,16 @@ pub struct RetargetFlags {
     #[arg(long)]
     pub retarget: bool,
     /// With --retarget: free parameters in place of [targeting]'s (as in `lvs target`).
-    #[arg(long, requires = "retarget")]
-    pub free: Option<String>,
+    #[arg(long, requires = "retarget", value_delimiter = ',')]
+    pub free: Option<Vec<String>>,
     /// With --retarget: goals in place of [targeting]'s (as in `lvs target`).
-    #[arg(long, allow_hyphen_values = true, requires = "retarget")]
-    pub goal: Option<String>,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        requires = "retarget",
+        value_delimiter = ','
+    )]
+    pub goal: Option<Vec<String>>,
 }
 
 impl RetargetFlags {
@@ -350,59 +355,4 @@ fn progress_bar(total: u64, done: u64) -> ProgressBar {
     );
     bar.reset_eta();
     bar
-}
-
-/// A finished study file read back by column name: the summaries are computed from the
-/// file itself, whether or not the run was resumed.
-pub struct StudyTable {
-    path: PathBuf,
-    headers: Vec<String>,
-    rows: Vec<csv::StringRecord>,
-}
-
-impl StudyTable {
-    /// Reads `path` whole.
-    pub fn read(path: &Path) -> Result<Self> {
-        let context = || format!("reading {}", path.display());
-        let mut reader = csv::Reader::from_path(path).with_context(context)?;
-        let headers = reader
-            .headers()
-            .with_context(context)?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        let rows = reader
-            .records()
-            .collect::<Result<Vec<_>, _>>()
-            .with_context(context)?;
-        Ok(Self {
-            path: path.to_path_buf(),
-            headers,
-            rows,
-        })
-    }
-
-    /// The column's text, row by row.
-    pub fn texts(&self, name: &str) -> Result<Vec<&str>> {
-        let i = self
-            .headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("{}: no column {name}", self.path.display()))?;
-        Ok(self
-            .rows
-            .iter()
-            .map(|r| r.get(i).unwrap_or_default())
-            .collect())
-    }
-
-    /// The column's numbers, row by row (`None` where empty or not a number).
-    pub fn numbers(&self, name: &str) -> Result<Vec<Option<f64>>> {
-        Ok(self.texts(name)?.iter().map(|v| v.parse().ok()).collect())
-    }
-
-    /// The column's `true`/`false` flags, row by row.
-    pub fn flags(&self, name: &str) -> Result<Vec<bool>> {
-        Ok(self.texts(name)?.iter().map(|v| *v == "true").collect())
-    }
 }

@@ -1,7 +1,8 @@
 //! `lvs sweep`: one-at-a-time sensitivity study.
 
-use super::study::{RetargetFlags, StudyFlags, StudyTable};
+use super::study::{RetargetFlags, StudyFlags};
 use super::target::print_problem;
+use crate::output::StudyTable;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::params::{NamedParam, Parameter};
@@ -10,24 +11,41 @@ use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{csv_row, SWEEP_COLUMNS};
 use lv_sens::retarget::{retarget_columns, retarget_row, Retarget};
 use std::io::{self, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// What the command line asked for.
-pub struct SweepArgs<'a> {
-    pub mission: Option<&'a Path>,
-    pub param: Option<&'a str>,
+/// `lvs sweep`'s arguments.
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// Mission TOML file.
+    pub mission: Option<PathBuf>,
+    /// Parameter to sweep: a name from `lvs params` or a key path.
+    #[arg(long)]
+    pub param: Option<String>,
+    /// Sweep every named parameter over its default range.
+    #[arg(long)]
     pub all: bool,
+    /// First change from nominal, in the parameter's unit.
+    #[arg(long, allow_negative_numbers = true)]
     pub from: Option<f64>,
+    /// Last change from nominal.
+    #[arg(long, allow_negative_numbers = true)]
     pub to: Option<f64>,
+    /// Number of points (default: the mission's, 21).
+    #[arg(long)]
     pub steps: Option<usize>,
-    pub values: Option<&'a str>,
+    /// Explicit changes, comma-separated.
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+    pub values: Option<Vec<f64>>,
     /// `--retarget`, with its `--free` / `--goal`.
-    pub retarget: &'a RetargetFlags,
-    pub study: &'a StudyFlags,
+    #[command(flatten)]
+    pub retarget: RetargetFlags,
+    /// The flags every study takes.
+    #[command(flatten)]
+    pub study: StudyFlags,
 }
 
-pub fn run(a: SweepArgs) -> Result<()> {
-    let (doc, options) = a.study.prepare(a.mission)?;
+pub fn run(a: &SweepArgs) -> Result<()> {
+    let (doc, options) = a.study.prepare(a.mission.as_deref())?;
     let mission = doc.build()?;
     let range_of = |p: NamedParam| mission.sensitivity.iter().find(|r| r.param == p).copied();
     let mut sweeps: Vec<(Parameter, Vec<f64>)> = Vec::new();
@@ -44,19 +62,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
     } else {
         let name = a
             .param
+            .as_deref()
             .ok_or_else(|| BadInput("give --param NAME (or a key path), or --all".into()))?;
         let p = Parameter::parse(name).map_err(|e| BadInput(format!("--param {e}")))?;
         p.nominal(&doc.value)
             .map_err(|e| BadInput(format!("--param {e}")))?;
-        let deltas = match (a.values, a.from, a.to) {
-            (Some(v), None, None) => v
-                .split(',')
-                .map(|x| {
-                    x.trim()
-                        .parse::<f64>()
-                        .map_err(|_| BadInput(format!("--values: {x:?} is not a number")))
-                })
-                .collect::<Result<Vec<_>, _>>()?,
+        let deltas = match (&a.values, a.from, a.to) {
+            (Some(v), None, None) => v.clone(),
             (None, Some(from), Some(to)) => {
                 let steps = a.steps.unwrap_or(21);
                 if !(from.is_finite() && to.is_finite() && from < to && steps >= 2) {

@@ -10,27 +10,38 @@ use lv_sens::targeting::{Iteration, TargetingError};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-/// The command line of `lvs target`.
-pub struct TargetArgs<'a> {
-    /// Mission file (the embedded one when `None`).
-    pub mission: Option<&'a Path>,
-    /// `--free`, comma-separated.
-    pub free: Option<&'a str>,
-    /// `--goal`, comma-separated.
-    pub goals: Option<&'a str>,
-    /// `--out`.
-    pub out: Option<&'a Path>,
-    /// `--dof`.
+/// `lvs target`'s arguments.
+#[derive(clap::Args, Debug)]
+pub struct TargetArgs {
+    /// Mission TOML file.
+    pub mission: Option<PathBuf>,
+    /// Free parameters, comma-separated: names from `lvs params` or key paths, each with
+    /// bounds in [targeting.bounds].
+    #[arg(long, value_delimiter = ',')]
+    pub free: Option<Vec<String>>,
+    /// Goals, comma-separated QUANTITY[=VALUE[+-TOL]]: alt_geodetic_m, radial_alt_m,
+    /// mean_alt_m, v_inertial_mps, gamma_inertial_deg, inclination_deg, ecc,
+    /// perigee_alt_m, apogee_alt_m (orbit altitudes above the equatorial radius; value
+    /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005, 100 m).
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+    pub goal: Option<Vec<String>>,
+    /// Write the tuned mission here (comments kept, tuned values marked).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Degrees of freedom of the flights: 6 or 3.
+    #[arg(long, default_value = "6", value_parser = super::parse_dof)]
     pub dof: Dof,
-    /// `--set`.
-    pub sets: &'a [String],
+    /// NAME=VALUE changes applied before targeting (and kept in the tuned mission).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// `--goal radial_alt_m=741300+-50,ecc=0,inclination_deg`: quantity, optional value, optional
 /// tolerance after `+-` (or `±`).
-pub fn parse_goals(text: &str) -> Result<Vec<GoalRequest>> {
-    text.split(',')
-        .map(str::trim)
+pub fn parse_goals(items: &[String]) -> Result<Vec<GoalRequest>> {
+    items
+        .iter()
+        .map(|s| s.trim())
         .filter(|s| !s.is_empty())
         .map(|item| {
             let bad = |why: &str| BadInput(format!("--goal {item}: {why}"));
@@ -59,22 +70,23 @@ pub fn parse_goals(text: &str) -> Result<Vec<GoalRequest>> {
         .collect()
 }
 
-/// Splits `--free a,b` into names.
-pub fn parse_free(text: &str) -> Vec<String> {
-    text.split(',')
-        .map(str::trim)
+/// The names of `--free a,b` (clap splits at the commas).
+pub fn parse_free(items: &[String]) -> Vec<String> {
+    items
+        .iter()
+        .map(|s| s.trim())
         .filter(|s| !s.is_empty())
         .map(String::from)
         .collect()
 }
 
-pub fn run(a: TargetArgs) -> Result<()> {
+pub fn run(a: &TargetArgs) -> Result<()> {
     let dof = a.dof;
-    let mut doc = super::load_document(a.mission)?;
-    super::run::apply_sets(&mut doc, a.sets)?;
+    let mut doc = super::load_document(a.mission.as_deref())?;
+    super::run::apply_sets(&mut doc, &a.set)?;
     let overrides = Overrides {
-        free: a.free.map(parse_free),
-        goals: a.goals.map(parse_goals).transpose()?,
+        free: a.free.as_deref().map(parse_free),
+        goals: a.goal.as_deref().map(parse_goals).transpose()?,
     };
     let problem = TargetingProblem::from_document(&doc, &overrides, dof)?;
     let out = &mut io::stdout().lock();
@@ -108,10 +120,10 @@ pub fn run(a: TargetArgs) -> Result<()> {
                     )?;
                 }
             }
-            match a.out {
+            match &a.out {
                 Some(path) => {
                     let tables = relocate(&mut t, path)?;
-                    let text = t.tuned_text(&problem, &command_line(&a))?;
+                    let text = t.tuned_text(&problem, &command_line(a))?;
                     write_atomically(path, |w| w.write_all(text.as_bytes()))?;
                     for table in tables {
                         writeln!(
@@ -154,17 +166,17 @@ fn relocate(t: &mut lv_sens::problem::Targeted, path: &Path) -> Result<Vec<PathB
 /// The invocation, for the note in the tuned file (paths as given, no absolute folders).
 fn command_line(a: &TargetArgs) -> String {
     let mut s = String::from("lvs target");
-    if let Some(m) = a.mission {
+    if let Some(m) = &a.mission {
         s += &format!(" {}", m.display());
     }
-    for set in a.sets {
+    for set in &a.set {
         s += &format!(" --set {set}");
     }
-    if let Some(f) = a.free {
-        s += &format!(" --free {f}");
+    if let Some(f) = &a.free {
+        s += &format!(" --free {}", f.join(","));
     }
-    if let Some(g) = a.goals {
-        s += &format!(" --goal {g}");
+    if let Some(g) = &a.goal {
+        s += &format!(" --goal {}", g.join(","));
     }
     if a.dof == Dof::Three {
         s += " --dof 3";

@@ -4,7 +4,7 @@
 //! ground track. Each stage is its own series; the events are grey vertical lines.
 
 use super::{add_legend, colour, draw_legend, draw_markers, padded_range, text, Drawn, Figure};
-use crate::commands::study::StudyTable;
+use crate::output::StudyTable;
 use anyhow::{Context, Result};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;

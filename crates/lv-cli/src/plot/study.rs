@@ -5,7 +5,7 @@
 //! apogee.
 
 use super::{colour, draw_legend, padded_range, text, Drawn, Figure};
-use crate::commands::study::StudyTable;
+use crate::output::StudyTable;
 use anyhow::Result;
 use lv_core::mission::Target;
 use lv_core::params::{field_unit, Parameter};
