@@ -2,7 +2,7 @@
 //! RCS torque, within each stage's limits.
 
 use crate::frames::{Matrix3, Quaternion, Vector3};
-use crate::mission::AutopilotSettings;
+use crate::model::AutopilotSettings;
 use crate::vehicle::ControlLimits;
 
 /// What the autopilot asks of the effectors.

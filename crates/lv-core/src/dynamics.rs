@@ -6,7 +6,7 @@
 //! The state is a flat vector (see [`RigidBodyState`]); mass is not integrated because a
 //! solid motor's burned propellant is known in closed form at every instant.
 //! Jet damping and the dJ/dt term are the options of `[dynamics]` (see
-//! [`crate::mission::VariableMassTerms`]).
+//! [`crate::model::VariableMassTerms`]).
 
 use crate::control::{attitude_error_body, effector_command};
 use crate::environment::{dynamic_pressure_pa, mach_number};
@@ -16,7 +16,7 @@ use crate::frames::{
     Quaternion, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
-use crate::mission::Mission;
+use crate::model::Mission;
 use crate::vehicle::MassProperties;
 use nalgebra::SVector;
 

@@ -15,10 +15,7 @@ use crate::frames::{
 };
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::{dopri5_step_from, rk4_step_from};
-use crate::mission::config::BodyRateFrame;
-use crate::mission::config::IntegratorMethod;
-use crate::mission::IgnitionRule;
-use crate::mission::Mission;
+use crate::model::{BodyRateFrame, IgnitionRule, IntegratorMethod, Mission, SteeringLaw};
 use crate::orbit::OrbitalElements;
 use crate::vehicle::G0_M_S2;
 
@@ -325,11 +322,7 @@ impl<'m> Simulation<'m> {
         let mode = match mission.flight.initial_state {
             None => GuidanceMode::Vertical,
             // In the air: hold the initial attitude (with whatever effectors there are).
-            Some(_) => guidance.mode_for(
-                &crate::mission::SteeringLaw::InertialHold,
-                0.0,
-                &state.q_body_from_ecef,
-            ),
+            Some(_) => guidance.mode_for(&SteeringLaw::InertialHold, 0.0, &state.q_body_from_ecef),
         };
         let mut sim = Self {
             mission,

@@ -6,7 +6,7 @@ use crate::frames::{
     quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, EarthRotation, Euler321,
     Matrix3, Quaternion, Vector3,
 };
-use crate::mission::{Mission, SteeringLaw};
+use crate::model::{Mission, SteeringLaw};
 use std::f64::consts::FRAC_PI_2;
 
 /// The law in force, with what it needs.

@@ -6,7 +6,8 @@
 //! rotation in the project.
 //!
 //! Data flows one way: a mission file ([`mission::MissionConfig`], serde) is checked by
-//! [`mission::MissionConfig::build`] into validated runtime models ([`mission::Mission`]).
+//! [`mission::MissionDocument::build`] into the validated runtime model ([`model::Mission`],
+//! also `mission::Mission`), which is all the physics reads.
 
 #![warn(missing_docs)]
 
@@ -19,6 +20,7 @@ pub mod frames;
 pub mod guidance;
 pub mod integrate;
 pub mod mission;
+pub mod model;
 pub mod orbit;
 pub mod params;
 pub mod vehicle;

@@ -1,6 +1,7 @@
 //! Serde structs that mirror the mission TOML one to one. They reject unknown keys and
 //! check types; values are checked by [`super::build`].
 
+pub use crate::model::{BodyRateFrame, IntegratorMethod};
 use crate::params::NamedParam;
 pub use crate::vehicle::TvcKind;
 use serde::Deserialize;
@@ -90,16 +91,6 @@ pub struct InitialStateConfig {
     pub body_rate_deg_s: [f64; 3],
     /// What the body rates are relative to.
     pub body_rate_relative_to: BodyRateFrame,
-}
-
-/// The frame body rates are measured against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BodyRateFrame {
-    /// Inertial space.
-    Inertial,
-    /// The local NED frame (which turns with the Earth and with the transport rate).
-    Ned,
 }
 
 /// `[environment]`: gravity and atmosphere models.
@@ -617,17 +608,6 @@ impl Default for IntegratorConfig {
             max_steps: default_max_steps(),
         }
     }
-}
-
-/// Integration method.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum IntegratorMethod {
-    /// Fixed-step classical Runge–Kutta (the paper's).
-    #[default]
-    Rk4,
-    /// Embedded adaptive Runge–Kutta with error control.
-    Adaptive,
 }
 
 /// `[dynamics]`: optional terms of the 6DOF equations of motion.

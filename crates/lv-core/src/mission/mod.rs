@@ -9,7 +9,7 @@ mod build;
 pub mod config;
 mod write;
 
-pub use build::{
+pub use crate::model::{
     AutopilotSettings, FairingJettison, FlightPlan, IgnitionRule, InitialState, IntegratorSettings,
     Mission, Pitchover, SteeringLaw, SteeringPhase, SweepRange, Target, VariableMassTerms,
     MAX_OUTPUT_ROWS, MAX_STEPS_LIMIT, MAX_TIME_LIMIT_S,
