@@ -1,0 +1,280 @@
+//! `[flight]` and `[initial_state]`: the flight plan.
+
+use super::Checker;
+use crate::error::MissionError;
+use crate::frames::Vector3;
+use crate::mission::config::*;
+use crate::model::*;
+use crate::vehicle::Vehicle;
+
+pub(super) fn build_flight(
+    ck: &Checker,
+    f: &FlightConfig,
+    initial: Option<&InitialStateConfig>,
+    vehicle: &Vehicle,
+) -> Result<FlightPlan, MissionError> {
+    // A launch from the pad needs an azimuth and a pitch-over; a flight from an initial
+    // state may have neither.
+    let azimuth = match (f.azimuth_deg, initial) {
+        (Some(a), _) => ck.range("flight.azimuth_deg", a, -360.0, 360.0)?,
+        (None, Some(_)) => 0.0,
+        (None, None) => {
+            return Err(ck.err(
+                "flight.azimuth_deg",
+                "a launch from the pad needs a launch azimuth (or give [initial_state])",
+            ))
+        }
+    };
+    let pitchover = match (&f.pitchover, initial) {
+        (Some(p), _) => {
+            let start = ck.non_negative("flight.pitchover.start_s", p.start_s)?;
+            let end = ck.non_negative("flight.pitchover.end_s", p.end_s)?;
+            if end <= start {
+                return Err(ck.err(
+                    "flight.pitchover.end_s",
+                    format!("must be later than flight.pitchover.start_s ({start}), got {end}"),
+                ));
+            }
+            let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
+            Some(Pitchover {
+                start_s: start,
+                end_s: end,
+                angle_rad: angle.to_radians(),
+            })
+        }
+        (None, Some(_)) => None,
+        (None, None) => {
+            return Err(ck.err(
+                "flight.pitchover",
+                "a launch from the pad needs a pitch-over (or give [initial_state])",
+            ))
+        }
+    };
+    let initial_state = initial
+        .map(|i| -> Result<InitialState, MissionError> {
+            let finite3 = |k: &str, v: [f64; 3]| {
+                if v.iter().all(|x| x.is_finite()) {
+                    Ok(Vector3::from(v))
+                } else {
+                    Err(ck.err(
+                        &format!("initial_state.{k}"),
+                        format!("must be finite, got {v:?}"),
+                    ))
+                }
+            };
+            Ok(InitialState {
+                v_ned_mps: finite3("velocity_ned_mps", i.velocity_ned_mps)?,
+                euler_ned: crate::frames::Euler321 {
+                    yaw_rad: ck
+                        .range("initial_state.yaw_deg", i.yaw_deg, -360.0, 360.0)?
+                        .to_radians(),
+                    pitch_rad: ck
+                        .range("initial_state.pitch_deg", i.pitch_deg, -90.0, 90.0)?
+                        .to_radians(),
+                    roll_rad: ck
+                        .range("initial_state.roll_deg", i.roll_deg, -360.0, 360.0)?
+                        .to_radians(),
+                },
+                w_body_rad_s: finite3("body_rate_deg_s", i.body_rate_deg_s)?.map(f64::to_radians),
+                body_rate_frame: i.body_rate_relative_to,
+            })
+        })
+        .transpose()?;
+    let end_time_s = f
+        .end_time_s
+        .map(|t| ck.positive("flight.end_time_s", t))
+        .transpose()?;
+    let n = vehicle.stages.len();
+    let mut ignition = vec![None; n];
+    ignition[0] = Some(IgnitionRule::Clock { time_s: 0.0 });
+    for (k, ig) in f.ignition.iter().enumerate() {
+        let key = format!("flight.ignition[{k}]");
+        if !(2..=n).contains(&ig.stage) {
+            return Err(ck.err(
+                &format!("{key}.stage"),
+                format!("must be a stage number 2..={n}, got {}", ig.stage),
+            ));
+        }
+        if ignition[ig.stage - 1].is_some() {
+            return Err(ck.err(
+                &format!("{key}.stage"),
+                format!("stage {} is ignited twice", ig.stage),
+            ));
+        }
+        let rule = match ig.trigger {
+            IgnitionTrigger::Clock => {
+                let t = ig.time_s.ok_or_else(|| {
+                    ck.err(&format!("{key}.time_s"), "the clock trigger needs time_s")
+                })?;
+                IgnitionRule::Clock {
+                    time_s: ck.positive(&format!("{key}.time_s"), t)?,
+                }
+            }
+            IgnitionTrigger::Apogee => {
+                let o = ig.apogee_offset_s.ok_or_else(|| {
+                    ck.err(
+                        &format!("{key}.apogee_offset_s"),
+                        "the apogee trigger needs apogee_offset_s",
+                    )
+                })?;
+                IgnitionRule::Apogee {
+                    offset_s: ck.range(&format!("{key}.apogee_offset_s"), o, -600.0, 600.0)?,
+                }
+            }
+            IgnitionTrigger::AfterBurnout => {
+                let d = ig.burnout_delay_s.ok_or_else(|| {
+                    ck.err(
+                        &format!("{key}.burnout_delay_s"),
+                        "the after_burnout trigger needs burnout_delay_s",
+                    )
+                })?;
+                IgnitionRule::AfterBurnout {
+                    delay_s: ck.non_negative(&format!("{key}.burnout_delay_s"), d)?,
+                }
+            }
+        };
+        ignition[ig.stage - 1] = Some(rule);
+    }
+    let ignition: Vec<IgnitionRule> = ignition
+        .into_iter()
+        .enumerate()
+        .map(|(i, t)| {
+            t.ok_or_else(|| {
+                ck.err(
+                    "flight.ignition",
+                    format!("no ignition for stage {}", i + 1),
+                )
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    // Clock ignitions in stage order, and never a clock ignition after an event-triggered
+    // one below it (its time would not be known).
+    let mut last_clock = (1, 0.0);
+    let mut event_below = None;
+    for (k, rule) in ignition.iter().enumerate().skip(1) {
+        match rule.clock_time_s() {
+            Some(t) => {
+                if let Some(e) = event_below {
+                    return Err(ck.err(
+                        "flight.ignition",
+                        format!(
+                            "stage {} ignites on the clock above stage {e}, which ignites on \
+                             an event",
+                            k + 1
+                        ),
+                    ));
+                }
+                if t <= last_clock.1 {
+                    return Err(ck.err(
+                        "flight.ignition",
+                        format!(
+                            "stage {} must ignite after stage {} ({} s), got {t} s",
+                            k + 1,
+                            last_clock.0,
+                            last_clock.1
+                        ),
+                    ));
+                }
+                last_clock = (k + 1, t);
+            }
+            None => event_below = event_below.or(Some(k + 1)),
+        }
+    }
+    let fairing_jettison = f
+        .fairing_jettison
+        .as_ref()
+        .map(|j| -> Result<FairingJettison, MissionError> {
+            if j.time_s.is_none() && j.altitude_m.is_none() && j.qbar_below_pa.is_none() {
+                return Err(ck.err(
+                    "flight.fairing_jettison",
+                    "give time_s, altitude_m or qbar_below_pa",
+                ));
+            }
+            Ok(FairingJettison {
+                time_s: j
+                    .time_s
+                    .map(|v| ck.positive("flight.fairing_jettison.time_s", v))
+                    .transpose()?,
+                altitude_m: j
+                    .altitude_m
+                    .map(|v| ck.positive("flight.fairing_jettison.altitude_m", v))
+                    .transpose()?,
+                qbar_below_pa: j
+                    .qbar_below_pa
+                    .map(|v| ck.positive("flight.fairing_jettison.qbar_below_pa", v))
+                    .transpose()?,
+            })
+        })
+        .transpose()?;
+    if fairing_jettison.is_some() && vehicle.fairing.is_none() {
+        return Err(ck.err(
+            "flight.fairing_jettison",
+            "the vehicle has no [vehicle.fairing]",
+        ));
+    }
+    let mut steering = Vec::with_capacity(f.steering.len());
+    for (k, ph) in f.steering.iter().enumerate() {
+        let key = format!("flight.steering[{k}]");
+        let start_s = ck.non_negative(&format!("{key}.start_s"), ph.start_s)?;
+        if let Some(prev) = steering.last().map(|p: &SteeringPhase| p.start_s) {
+            if start_s <= prev {
+                return Err(ck.err(
+                    &format!("{key}.start_s"),
+                    format!("must be later than the previous phase ({prev} s), got {start_s}"),
+                ));
+            }
+        }
+        let law = match &ph.law {
+            SteeringLawConfig::GravityTurn {} => SteeringLaw::GravityTurn,
+            SteeringLawConfig::InertialHold {} => SteeringLaw::InertialHold,
+            SteeringLawConfig::LocalHorizontal { pitch_offset_deg } => {
+                SteeringLaw::LocalHorizontal {
+                    pitch_offset_rad: ck
+                        .range(
+                            &format!("{key}.law.pitch_offset_deg"),
+                            *pitch_offset_deg,
+                            -90.0,
+                            90.0,
+                        )?
+                        .to_radians(),
+                }
+            }
+            SteeringLawConfig::PitchProgram { time_s, pitch_deg } => {
+                if time_s.len() != pitch_deg.len() || time_s.is_empty() {
+                    return Err(ck.err(
+                        &format!("{key}.law"),
+                        "time_s and pitch_deg need the same, non-zero number of entries",
+                    ));
+                }
+                if let Some(j) = crate::vehicle::first_non_increasing(time_s) {
+                    return Err(ck.err(
+                        &format!("{key}.law.time_s[{}]", j + 1),
+                        "times must increase strictly",
+                    ));
+                }
+                for (j, v) in pitch_deg.iter().enumerate() {
+                    ck.range(&format!("{key}.law.pitch_deg[{j}]"), *v, -90.0, 90.0)?;
+                }
+                SteeringLaw::PitchProgram {
+                    time_s: time_s.clone(),
+                    pitch_rad: pitch_deg.iter().map(|v| v.to_radians()).collect(),
+                }
+            }
+        };
+        steering.push(SteeringPhase { start_s, law });
+    }
+    let steering_inclination = f
+        .steering_inclination_deg
+        .map(|i| ck.range("flight.steering_inclination_deg", i, 0.0, 180.0))
+        .transpose()?;
+    Ok(FlightPlan {
+        azimuth_rad: azimuth.to_radians(),
+        steering_inclination_rad: steering_inclination.map(f64::to_radians),
+        pitchover,
+        initial_state,
+        end_time_s,
+        ignition,
+        fairing_jettison,
+        steering,
+    })
+}

@@ -1,0 +1,241 @@
+//! `build()`: every value checked, every model constructed. A [`Mission`] cannot be invalid.
+//! One module per part of the file: [`vehicle`] (`[vehicle]`), [`flight`] (`[flight]`,
+//! `[initial_state]`), [`studies`] (`[sensitivity]`, `[dispersions]`, `[estimates]`); the
+//! rest (launch, environment, target, integrator, dynamics) is here.
+
+mod flight;
+mod studies;
+mod vehicle;
+
+use flight::build_flight;
+use studies::{build_dispersions, build_estimates, build_sensitivity};
+use vehicle::build_vehicle;
+
+use super::config::*;
+use super::MissionDocument;
+use crate::environment::{AtmosphereModel, GravityModel};
+use crate::error::{MissionError, ModelError};
+use crate::frames::{wgs84, EarthRotation, Epoch, Geodetic};
+use crate::model::*;
+
+/// Collects the error context (file name) for one build.
+pub(super) struct Checker<'a> {
+    source_name: &'a str,
+}
+
+impl Checker<'_> {
+    pub(super) fn err(&self, key: &str, reason: impl Into<String>) -> MissionError {
+        MissionError {
+            source_name: self.source_name.to_string(),
+            key_path: key.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    pub(super) fn model(&self, key: &str, e: ModelError) -> MissionError {
+        self.err(key, e.reason)
+    }
+
+    pub(super) fn range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, MissionError> {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be within [{lo}, {hi}], got {v}")))
+        }
+    }
+
+    pub(super) fn positive(&self, key: &str, v: f64) -> Result<f64, MissionError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be > 0, got {v}")))
+        }
+    }
+
+    pub(super) fn non_negative(&self, key: &str, v: f64) -> Result<f64, MissionError> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be >= 0, got {v}")))
+        }
+    }
+}
+
+pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission, MissionError> {
+    let ck = Checker {
+        source_name: &doc.source_name,
+    };
+    let l = &c.launch;
+    ck.range("launch.latitude_deg", l.latitude_deg, -90.0, 90.0)?;
+    ck.range("launch.longitude_deg", l.longitude_deg, -180.0, 360.0)?;
+    ck.range("launch.altitude_m", l.altitude_m, -5_000.0, 10_000.0)?;
+    ck.range("launch.ut1_minus_utc_s", l.ut1_minus_utc_s, -0.9, 0.9)?;
+    let epoch = Epoch::from_utc_rfc3339(&l.epoch_utc, l.ut1_minus_utc_s)
+        .map_err(|r| ck.err("launch.epoch_utc", format!("{r}, got {:?}", l.epoch_utc)))?;
+    let gravity = build_gravity(&ck, &c.environment.gravity)?;
+    let atmosphere = match c.environment.atmosphere {
+        AtmosphereConfig::None {} => AtmosphereModel::None,
+        AtmosphereConfig::Us1976 {} => AtmosphereModel::UsStandard1976,
+    };
+    let target = c
+        .target
+        .as_ref()
+        .map(|t| build_target(&ck, t))
+        .transpose()?;
+    let vehicle = build_vehicle(&ck, &c.vehicle, doc)?;
+    let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle)?;
+    let integrator = build_integrator(&ck, &c.integrator, &c.output)?;
+    let a = &c.autopilot;
+    let autopilot = AutopilotSettings {
+        bandwidth_rad_s: ck.range("autopilot.bandwidth_rad_s", a.bandwidth_rad_s, 0.01, 100.0)?,
+        damping_ratio: ck.range("autopilot.damping_ratio", a.damping_ratio, 0.05, 5.0)?,
+        actuator_time_constant_s: ck.range(
+            "autopilot.actuator_time_constant_s",
+            a.actuator_time_constant_s,
+            1e-3,
+            2.0,
+        )?,
+    };
+    let sensitivity = build_sensitivity(&ck, &c.sensitivity)?;
+    let dispersions = build_dispersions(&ck, &c.dispersions, doc)?;
+    let estimates = build_estimates(&ck, &c.estimates, doc)?;
+    Ok(Mission {
+        name: c.name.clone(),
+        launch_site: Geodetic::from_degrees(l.latitude_deg, l.longitude_deg, l.altitude_m),
+        epoch,
+        earth_rotation: EarthRotation::from_epoch(&epoch),
+        gravity,
+        atmosphere,
+        target,
+        vehicle,
+        flight,
+        integrator,
+        autopilot,
+        variable_mass_terms: build_variable_mass_terms(&ck, &c.dynamics)?,
+        sensitivity,
+        dispersions,
+        estimates,
+    })
+}
+
+fn build_gravity(ck: &Checker, g: &GravityConfig) -> Result<GravityModel, MissionError> {
+    Ok(match *g {
+        GravityConfig::None {} => GravityModel::None,
+        GravityConfig::PointMass { mu_m3_s2 } => GravityModel::PointMass {
+            mu_m3_s2: ck.positive(
+                "environment.gravity.mu_m3_s2",
+                mu_m3_s2.unwrap_or(wgs84::GM_M3_S2),
+            )?,
+        },
+        GravityConfig::J2 {
+            mu_m3_s2,
+            j2,
+            radius_m,
+        } => GravityModel::J2 {
+            mu_m3_s2: ck.positive(
+                "environment.gravity.mu_m3_s2",
+                mu_m3_s2.unwrap_or(wgs84::GM_M3_S2),
+            )?,
+            j2: ck.range(
+                "environment.gravity.j2",
+                j2.unwrap_or(wgs84::J2_EGM2008),
+                -0.01,
+                0.01,
+            )?,
+            radius_m: ck.positive(
+                "environment.gravity.radius_m",
+                radius_m.unwrap_or(wgs84::A_M),
+            )?,
+        },
+    })
+}
+
+fn build_target(ck: &Checker, t: &TargetConfig) -> Result<Target, MissionError> {
+    Ok(Target {
+        mean_altitude_m: 1000.0 * ck.range("target.altitude_km", t.altitude_km, 80.0, 100_000.0)?,
+        velocity_mps: ck.positive("target.velocity_mps", t.velocity_mps)?,
+        inclination_rad: ck
+            .range("target.inclination_deg", t.inclination_deg, 0.0, 180.0)?
+            .to_radians(),
+        eccentricity: ck.range("target.eccentricity", t.eccentricity, 0.0, 0.999)?,
+        altitude_tolerance_m: 1000.0
+            * ck.positive("target.accuracy.altitude_km", t.accuracy.altitude_km)?,
+        inclination_tolerance_rad: ck
+            .positive(
+                "target.accuracy.inclination_deg",
+                t.accuracy.inclination_deg,
+            )?
+            .to_radians(),
+    })
+}
+
+fn build_integrator(
+    ck: &Checker,
+    i: &IntegratorConfig,
+    o: &OutputConfig,
+) -> Result<IntegratorSettings, MissionError> {
+    let max_time_s = ck.range(
+        "integrator.max_time_s",
+        i.max_time_s,
+        1e-3,
+        MAX_TIME_LIMIT_S,
+    )?;
+    let output_interval_s = ck.positive("output.interval_s", o.interval_s)?;
+    if max_time_s / output_interval_s > MAX_OUTPUT_ROWS {
+        return Err(ck.err(
+            "output.interval_s",
+            format!(
+                "would write more than {MAX_OUTPUT_ROWS} rows over integrator.max_time_s = \
+                 {max_time_s} s: needs >= {}, got {output_interval_s}",
+                max_time_s / MAX_OUTPUT_ROWS
+            ),
+        ));
+    }
+    if !(1..=MAX_STEPS_LIMIT).contains(&i.max_steps) {
+        return Err(ck.err(
+            "integrator.max_steps",
+            format!("must be within [1, {MAX_STEPS_LIMIT}], got {}", i.max_steps),
+        ));
+    }
+    Ok(IntegratorSettings {
+        method: i.method,
+        step_s: ck.range("integrator.step_s", i.step_s, 1e-6, 10.0)?,
+        relative_tolerance: ck.range(
+            "integrator.relative_tolerance",
+            i.relative_tolerance,
+            1e-14,
+            1e-2,
+        )?,
+        max_time_s,
+        coast_step_s: ck.range("integrator.coast_step_s", i.coast_step_s, 1e-6, 60.0)?,
+        step_3dof_s: ck.range("integrator.step_3dof_s", i.step_3dof_s, 1e-6, 60.0)?,
+        max_steps: i.max_steps,
+        output_interval_s,
+    })
+}
+
+/// `[dynamics]`: the variable-mass terms.
+fn build_variable_mass_terms(
+    ck: &Checker,
+    d: &DynamicsConfig,
+) -> Result<VariableMassTerms, MissionError> {
+    match (d.variable_mass_terms, d.inertia_rate_factor) {
+        (true, Some(_)) => Err(ck.err(
+            "dynamics.inertia_rate_factor",
+            "variable_mass_terms already includes the whole -(dJ/dt) w term: give one or the other",
+        )),
+        (true, None) => Ok(VariableMassTerms {
+            jet_damping: true,
+            inertia_rate_factor: 1.0,
+        }),
+        (false, k) => Ok(VariableMassTerms {
+            jet_damping: false,
+            inertia_rate_factor: ck.range(
+                "dynamics.inertia_rate_factor",
+                k.unwrap_or(0.0),
+                0.0,
+                1.0,
+            )?,
+        }),
+    }
+}

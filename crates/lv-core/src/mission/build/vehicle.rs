@@ -1,0 +1,296 @@
+//! `[vehicle]`: stages (motor, mass model, aerodynamics, control), payload and fairing.
+
+use super::Checker;
+use crate::error::MissionError;
+use crate::frames::Vector3;
+use crate::mission::config::*;
+use crate::mission::MissionDocument;
+use crate::vehicle::tables::{parse_mass_table_csv, parse_thrust_shape_csv};
+use crate::vehicle::{
+    ControlLimits, Fairing, MassProperties, PropellantGrain, Propulsion, SolidMotor, Stage,
+    StageMassModel, ThrustShape, Vehicle,
+};
+
+pub(super) fn build_vehicle(
+    ck: &Checker,
+    v: &VehicleConfig,
+    doc: &MissionDocument,
+) -> Result<Vehicle, MissionError> {
+    if v.stage.is_empty() {
+        return Err(ck.err(
+            "vehicle.stage",
+            "a vehicle needs at least one [[vehicle.stage]]",
+        ));
+    }
+    let mut stages = Vec::with_capacity(v.stage.len());
+    let mut x_aft_m = 0.0;
+    for (i, s) in v.stage.iter().enumerate() {
+        let stage = build_stage(ck, i, s, x_aft_m, doc)?;
+        x_aft_m += stage.length_m;
+        stages.push(stage);
+    }
+    let top_m = x_aft_m;
+    let payload = match &v.payload {
+        Some(p) => MassProperties::point(
+            ck.non_negative("vehicle.payload.mass_kg", p.mass_kg)?,
+            top_m
+                + ck.non_negative(
+                    "vehicle.payload.cg_above_top_stage_m",
+                    p.cg_above_top_stage_m,
+                )?,
+        ),
+        None => MassProperties::zero(),
+    };
+    let fairing = v
+        .fairing
+        .as_ref()
+        .map(|f| -> Result<Fairing, MissionError> {
+            let mass = ck.positive("vehicle.fairing.mass_kg", f.mass_kg)?;
+            let length = ck.positive("vehicle.fairing.length_m", f.length_m)?;
+            let diameter = ck.positive("vehicle.fairing.diameter_m", f.diameter_m)?;
+            Ok(Fairing {
+                properties: MassProperties::cylinder_shell(mass, 0.5 * diameter, length, top_m),
+                length_m: length,
+                diameter_m: diameter,
+            })
+        })
+        .transpose()?;
+    if let (Some(f), Some(p)) = (&fairing, &v.payload) {
+        if p.cg_above_top_stage_m > f.length_m {
+            return Err(ck.err(
+                "vehicle.payload.cg_above_top_stage_m",
+                format!(
+                    "the payload's centre of mass ({} m) must lie inside the fairing ({} m long)",
+                    p.cg_above_top_stage_m, f.length_m
+                ),
+            ));
+        }
+    }
+    Ok(Vehicle {
+        stages,
+        payload,
+        fairing,
+    })
+}
+
+pub(super) fn build_stage(
+    ck: &Checker,
+    i: usize,
+    s: &StageConfig,
+    x_aft_m: f64,
+    doc: &MissionDocument,
+) -> Result<Stage, MissionError> {
+    let key = |k: &str| format!("vehicle.stage[{i}].{k}");
+    let length_m = ck.positive(&key("length_m"), s.length_m)?;
+    let diameter_m = ck.positive(&key("diameter_m"), s.diameter_m)?;
+    let gross_mass_kg = ck.positive(&key("gross_mass_kg"), s.gross_mass_kg)?;
+    let (propulsion, quoted_thrust_n) = match s.motor.as_ref().map(|m| (m.kind, m)) {
+        None => (Propulsion::None, None),
+        Some((MotorKind::Solid, motor)) => {
+            let MotorConfig {
+                propellant_mass_kg,
+                isp_vac_s,
+                burn_time_s,
+                nozzle_exit_area_m2,
+                thrust_shape,
+                quoted_thrust_kn,
+                ..
+            } = motor;
+            let m_p = ck.positive(&key("motor.propellant_mass_kg"), *propellant_mass_kg)?;
+            let isp = ck.positive(&key("motor.isp_vac_s"), *isp_vac_s)?;
+            let t_b = ck.positive(&key("motor.burn_time_s"), *burn_time_s)?;
+            let a_e = ck.non_negative(&key("motor.nozzle_exit_area_m2"), *nozzle_exit_area_m2)?;
+            let shape_key = key("motor.thrust_shape");
+            let shape = match thrust_shape {
+                None => ThrustShape::flat(),
+                Some(ThrustShapeConfig {
+                    tau: Some(tau),
+                    level: Some(level),
+                    csv: None,
+                }) => ThrustShape::new(tau, level).map_err(|e| ck.model(&shape_key, e))?,
+                Some(ThrustShapeConfig {
+                    tau: None,
+                    level: None,
+                    csv: Some(csv),
+                }) => {
+                    let csv_key = format!("{shape_key}.csv");
+                    let text = doc.read_table(&csv_key, csv)?;
+                    parse_thrust_shape_csv(&text)
+                        .map_err(|e| ck.err(&csv_key, format!("{csv}: {}", e.reason)))?
+                }
+                Some(_) => {
+                    return Err(ck.err(
+                        &shape_key,
+                        "give `tau` and `level` together, or `csv` alone",
+                    ))
+                }
+            };
+            if m_p >= gross_mass_kg {
+                return Err(ck.err(
+                    &key("gross_mass_kg"),
+                    format!(
+                        "must exceed the motor's propellant mass ({m_p} kg), got {gross_mass_kg}"
+                    ),
+                ));
+            }
+            let quoted = quoted_thrust_kn
+                .map(|q| {
+                    ck.positive(&key("motor.quoted_thrust_kn"), q)
+                        .map(|q| q * 1000.0)
+                })
+                .transpose()?;
+            let motor = SolidMotor::new(isp, m_p, t_b, a_e, shape)
+                .map_err(|e| ck.model(&key("motor"), e))?;
+            (Propulsion::Solid(motor), quoted)
+        }
+    };
+    let m_p = propulsion.propellant_mass_kg();
+    let mass_model = match &s.mass_model {
+        MassModelConfig::Geometry {
+            grain_length_fraction,
+        } => {
+            let f = ck.range(
+                &key("mass_model.grain_length_fraction"),
+                *grain_length_fraction,
+                0.05,
+                1.0,
+            )?;
+            let grain_length = f * length_m;
+            StageMassModel::Geometry {
+                inert: MassProperties::cylinder_shell(
+                    gross_mass_kg - m_p,
+                    0.5 * diameter_m,
+                    length_m,
+                    x_aft_m,
+                ),
+                grain: PropellantGrain {
+                    loaded_mass_kg: m_p,
+                    outer_radius_m: 0.5 * diameter_m,
+                    length_m: grain_length,
+                    x_aft_m: x_aft_m + 0.5 * (length_m - grain_length),
+                },
+            }
+        }
+        MassModelConfig::Table { csv } => {
+            let k = key("mass_model.csv");
+            let text = doc.read_table(&k, csv)?;
+            let table = parse_mass_table_csv(&text, x_aft_m)
+                .map_err(|e| ck.err(&k, format!("{csv}: {}", e.reason)))?;
+            let full = table.properties(1.0).mass_kg;
+            let empty = table.properties(0.0).mass_kg;
+            if (full - gross_mass_kg).abs() > 1e-3 * gross_mass_kg
+                || (full - empty - m_p).abs() > 1e-3 * m_p
+            {
+                return Err(ck.err(
+                    &k,
+                    format!(
+                        "{csv}: table mass {full} kg full / {empty} kg empty disagrees with gross mass \
+                         {gross_mass_kg} kg and propellant {m_p} kg (0.1 % allowed)"
+                    ),
+                ));
+            }
+            StageMassModel::Table(table)
+        }
+        MassModelConfig::Rigid {
+            x_cg_m,
+            ixx_kg_m2,
+            iyy_kg_m2,
+            izz_kg_m2,
+            ixy_kg_m2,
+            ixz_kg_m2,
+            iyz_kg_m2,
+        } => {
+            if m_p > 0.0 {
+                return Err(ck.err(
+                    &key("mass_model"),
+                    "a rigid mass model is for a stage without propellant; use `table`",
+                ));
+            }
+            let x = ck.range(&key("mass_model.x_cg_m"), *x_cg_m, -1e3, 1e3)?;
+            let ixx = ck.positive(&key("mass_model.ixx_kg_m2"), *ixx_kg_m2)?;
+            let iyy = ck.positive(&key("mass_model.iyy_kg_m2"), *iyy_kg_m2)?;
+            let izz = ck.positive(&key("mass_model.izz_kg_m2"), *izz_kg_m2)?;
+            let (ixy, ixz, iyz) = (*ixy_kg_m2, *ixz_kg_m2, *iyz_kg_m2);
+            for (name, v) in [("ixy_kg_m2", ixy), ("ixz_kg_m2", ixz), ("iyz_kg_m2", iyz)] {
+                ck.range(&key(&format!("mass_model.{name}")), v, -1e12, 1e12)?;
+            }
+            // Positive-integral products (Ixy = ∫xy dm) enter the tensor with a minus sign.
+            let inertia = crate::frames::Matrix3::new(
+                ixx, -ixy, -ixz, //
+                -ixy, iyy, -iyz, //
+                -ixz, -iyz, izz,
+            );
+            if inertia.symmetric_eigenvalues().iter().any(|&e| e <= 0.0)
+                || ixx + iyy < izz
+                || iyy + izz < ixx
+                || ixx + izz < iyy
+            {
+                return Err(ck.err(
+                    &key("mass_model"),
+                    "the inertia tensor is not that of a body (positive definite, each \
+                     principal moment at most the sum of the other two)",
+                ));
+            }
+            StageMassModel::Rigid(MassProperties {
+                mass_kg: gross_mass_kg,
+                cg_body_m: Vector3::new(x_aft_m + x, 0.0, 0.0),
+                inertia_cg_kg_m2: inertia,
+            })
+        }
+    };
+    let aero = match &s.aero {
+        None => None,
+        Some(a) => {
+            let aero_key = key("aero.table_csv");
+            let area = ck.positive(&key("aero.reference_area_m2"), a.reference_area_m2)?;
+            let lref = ck.positive(&key("aero.reference_length_m"), a.reference_length_m)?;
+            let mrp = ck.range(
+                &key("aero.moment_reference_x_m"),
+                a.moment_reference_x_m,
+                -1e3,
+                1e3,
+            )?;
+            let grid = doc.aero_grid(&aero_key, &a.table_csv)?;
+            let mut table =
+                crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
+                    .map_err(|e| ck.model(&key("aero"), e))?;
+            if let Some(d) = a.damping {
+                let derivative = |name: &str, v: f64| {
+                    ck.range(&key(&format!("aero.damping.{name}")), v, -1e4, 1e4)
+                };
+                table.damping = crate::vehicle::DampingDerivatives {
+                    clp: derivative("clp", d.clp)?,
+                    cmq: derivative("cmq", d.cmq)?,
+                    cnr: derivative("cnr", d.cnr)?,
+                };
+            }
+            Some(table)
+        }
+    };
+    let control = match &s.control {
+        None => ControlLimits::none(),
+        Some(ctl) => ControlLimits {
+            tvc_kind: ctl.tvc,
+            tvc_max_rad: ck
+                .range(&key("control.tvc_max_deg"), ctl.tvc_max_deg, 0.0, 30.0)?
+                .to_radians(),
+            tvc_rate_max_rad_s: ck
+                .positive(&key("control.tvc_rate_max_deg_s"), ctl.tvc_rate_max_deg_s)?
+                .to_radians(),
+            rcs_torque_max_nm: ck
+                .non_negative(&key("control.rcs_torque_max_nm"), ctl.rcs_torque_max_nm)?,
+        },
+    };
+    Ok(Stage {
+        name: s.name.clone(),
+        length_m,
+        diameter_m,
+        x_aft_m,
+        gross_mass_kg,
+        propulsion,
+        mass_model,
+        aero,
+        control,
+        quoted_thrust_n,
+    })
+}
