@@ -199,7 +199,8 @@ impl Mission {
             Some(path) => {
                 let (moved, _) = prepare(&self.doc, &path).map_err(fail)?;
                 let text = moved.to_toml_text(&[], None).map_err(from_mission)?;
-                write_atomically(&path, &text).map_err(fail)?;
+                write_atomically(&path, |w| w.write_all(text.as_bytes()))
+                    .map_err(|e| lvs_error(format!("cannot write {}: {e}", path.display())))?;
                 Ok(text)
             }
         }

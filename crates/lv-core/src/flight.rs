@@ -473,13 +473,14 @@ impl<'m> Simulation<'m> {
         let max_steps = self.mission.integrator.max_steps;
         let mut outputs_done = 0_u64;
         let mut steps = 0_u64;
-        // Lift-off at t = 0 when the thrust already exceeds the weight.
-        let (_, d0) = derivative(&self.context(), 0.0, &self.x)?;
-        if self.on_pad && d0.thrust_minus_weight_n > 0.0 {
+        // Lift-off at t = 0 when the thrust already exceeds the weight (derived again: the
+        // state no longer stands on the pad).
+        let mut current = derivative(&self.context(), 0.0, &self.x)?;
+        if self.on_pad && current.1.thrust_minus_weight_n > 0.0 {
             self.on_pad = false;
-            self.record_event(EventKind::Liftoff)?;
+            self.record_event(EventKind::Liftoff);
+            current = derivative(&self.context(), 0.0, &self.x)?;
         }
-        let mut current = derivative(&self.context(), self.t_s, &self.x)?;
         self.rows.push(self.row_with(current.1));
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
@@ -600,10 +601,10 @@ impl<'m> Simulation<'m> {
                 let arriving = self.row_with(end.1);
                 let events_before = self.events.len();
                 if let Some(c) = fired {
-                    self.apply_condition(c)?;
+                    self.apply_condition(c);
                 }
                 for s in due {
-                    self.apply_scheduled(s)?;
+                    self.apply_scheduled(s);
                 }
                 // Events change the configuration (mass, thrust, law): derive again.
                 self.refresh_fixed_mass();
@@ -647,21 +648,20 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    fn apply_condition(&mut self, c: Condition) -> Result<(), FlightError> {
+    fn apply_condition(&mut self, c: Condition) {
         match c {
             Condition::Liftoff => {
                 self.on_pad = false;
-                self.record_event(EventKind::Liftoff)
+                self.record_event(EventKind::Liftoff);
             }
             Condition::FairingAltitude(_) | Condition::FairingQbar(_) => {
                 self.fairing_on = false;
-                self.record_event(EventKind::FairingJettison)
+                self.record_event(EventKind::FairingJettison);
             }
             Condition::Apogee => self.record_event(EventKind::Apogee),
             Condition::Impact => {
-                self.record_event(EventKind::Impact)?;
+                self.record_event(EventKind::Impact);
                 self.status = Some(FlightStatus::Impact);
-                Ok(())
             }
             Condition::ApogeeIgnition(k, _) => self.ignite(k),
         }
@@ -669,7 +669,7 @@ impl<'m> Simulation<'m> {
 
     /// Ignites stage k now: the stage below separates (with what propellant it has left),
     /// pending burnouts of the stages below are dropped, and k's burnout is scheduled.
-    fn ignite(&mut self, k: usize) -> Result<(), FlightError> {
+    fn ignite(&mut self, k: usize) {
         let below = self.bottom;
         self.ignition_s[k] = self.t_s;
         let unburnt =
@@ -691,38 +691,36 @@ impl<'m> Simulation<'m> {
         self.record_event(EventKind::Separation {
             stage: below + 1,
             unburnt_kg: unburnt,
-        })?;
-        self.record_event(EventKind::Ignition { stage: k + 1 })
+        });
+        self.record_event(EventKind::Ignition { stage: k + 1 });
     }
 
     /// Enters steering phase `i`.
-    fn start_steering(&mut self, i: usize) -> Result<(), FlightError> {
+    fn start_steering(&mut self, i: usize) {
         let q = RigidBodyState::unpack(&self.x).q_body_from_ecef;
         self.mode = self
             .guidance
             .mode_for(&self.mission.flight.steering[i].law, self.t_s, &q);
-        self.record_event(EventKind::SteeringPhase { phase: i + 1 })
+        self.record_event(EventKind::SteeringPhase { phase: i + 1 });
     }
 
-    fn apply_scheduled(&mut self, s: Scheduled) -> Result<(), FlightError> {
+    fn apply_scheduled(&mut self, s: Scheduled) {
         match s {
             Scheduled::PitchoverStart => {
                 self.mode = GuidanceMode::Pitchover;
-                self.record_event(EventKind::PitchoverStart)
+                self.record_event(EventKind::PitchoverStart);
             }
             Scheduled::PitchoverEnd => {
                 if self.mode == GuidanceMode::Pitchover {
                     self.mode = GuidanceMode::GravityTurn;
                 }
-                self.record_event(EventKind::PitchoverEnd)?;
-                match self.deferred_steering.take() {
-                    Some(i) => self.start_steering(i),
-                    None => Ok(()),
+                self.record_event(EventKind::PitchoverEnd);
+                if let Some(i) = self.deferred_steering.take() {
+                    self.start_steering(i);
                 }
             }
             Scheduled::Steering(i) if self.mode == GuidanceMode::Pitchover => {
                 self.deferred_steering = Some(i);
-                Ok(())
             }
             Scheduled::Steering(i) => self.start_steering(i),
             Scheduled::Ignition(k) => self.ignite(k),
@@ -730,40 +728,37 @@ impl<'m> Simulation<'m> {
                 if self.active == Some(k) {
                     self.active_burning = false;
                 }
-                self.record_event(EventKind::Burnout { stage: k + 1 })?;
+                self.record_event(EventKind::Burnout { stage: k + 1 });
                 if k + 1 == self.mission.vehicle.stages.len() {
-                    self.insert()?;
+                    self.insert();
                 }
                 // The stage above may ignite after a coast from this burnout.
                 if let Some(IgnitionRule::AfterBurnout { delay_s }) =
                     self.mission.flight.ignition.get(k + 1)
                 {
                     if *delay_s == 0.0 {
-                        self.ignite(k + 1)?;
+                        self.ignite(k + 1);
                     } else {
                         let t = self.t_s + delay_s;
                         let at = self.schedule.partition_point(|e| e.0 < t);
                         self.schedule.insert(at, (t, Scheduled::Ignition(k + 1)));
                     }
                 }
-                Ok(())
             }
             Scheduled::End => {
-                self.record_event(EventKind::End)?;
+                self.record_event(EventKind::End);
                 self.status = Some(self.insertion_status.take().unwrap_or(FlightStatus::Ended));
-                Ok(())
             }
             Scheduled::FairingTime => {
                 if self.fairing_on {
                     self.fairing_on = false;
-                    self.record_event(EventKind::FairingJettison)?;
+                    self.record_event(EventKind::FairingJettison);
                 }
-                Ok(())
             }
         }
     }
 
-    fn insert(&mut self) -> Result<(), FlightError> {
+    fn insert(&mut self) {
         let s = RigidBodyState::unpack(&self.x);
         let (r_eci, v_eci) = self
             .mission
@@ -780,7 +775,7 @@ impl<'m> Simulation<'m> {
                 .asin(),
             elements,
         });
-        self.record_event(EventKind::Insertion)?;
+        self.record_event(EventKind::Insertion);
         let status = if elements.perigee_altitude_m() > 100_000.0 {
             FlightStatus::Orbit
         } else {
@@ -791,14 +786,18 @@ impl<'m> Simulation<'m> {
             None => self.status = Some(status),
             Some(_) => self.insertion_status = Some(status),
         }
-        Ok(())
+    }
+
+    /// Inertial velocity expressed in ECEF axes, v + ω × r, m/s.
+    fn v_inertial_ecef(&self, s: &RigidBodyState) -> Vector3 {
+        s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef)
     }
 
     /// A row from diagnostics already computed at the current state.
     fn row_with(&self, d: Diagnostics) -> TrajectoryRow {
         let s = RigidBodyState::unpack(&self.x);
         let c_ned = d.dcm_ned_from_ecef;
-        let v_inertial_ecef = s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
+        let v_inertial_ecef = self.v_inertial_ecef(&s);
         let v_ned = c_ned * s.v_ecef;
         let q_body_from_ned = d.q_body_from_ecef * quat_from_dcm(&c_ned).inverse();
         TrajectoryRow {
@@ -817,17 +816,15 @@ impl<'m> Simulation<'m> {
 
     /// Adds an event to the timeline (its trajectory row is written by the main loop,
     /// after every event at this time has been applied).
-    fn record_event(&mut self, kind: EventKind) -> Result<(), FlightError> {
+    fn record_event(&mut self, kind: EventKind) {
         let s = RigidBodyState::unpack(&self.x);
-        let v_inertial_ecef = s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
         self.events.push(FlightEvent {
             kind,
             t_s: self.t_s,
             alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
             v_rel_mps: s.v_ecef.norm(),
-            v_inertial_mps: v_inertial_ecef.norm(),
+            v_inertial_mps: self.v_inertial_ecef(&s).norm(),
         });
-        Ok(())
     }
 
     fn finish(self) -> Flight {

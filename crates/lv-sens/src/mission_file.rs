@@ -30,17 +30,34 @@ pub fn folder_of(path: &Path) -> PathBuf {
     }
 }
 
-/// Writes `text` to `path` through a temporary file in the same folder, renamed when
-/// complete, so that no half-written file is ever left.
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), WriteMissionError> {
-    let io = |e| WriteMissionError::Io(path.to_path_buf(), e);
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    let partial = path.with_file_name(name);
-    let mut f = std::fs::File::create(&partial).map_err(io)?;
-    f.write_all(text.as_bytes()).map_err(io)?;
-    f.sync_all().map_err(io)?;
-    std::fs::rename(&partial, path).map_err(io)
+/// Writes `path` through a hidden temporary file in the same folder (`.NAME.partial`),
+/// renamed when complete, so that an interrupted write never leaves a truncated file
+/// behind. The one way lvs writes a whole file (the CLI's outputs, tuned missions, tables).
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path.file_name().ok_or_else(|| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "the path has no file name",
+        )
+    })?;
+    let tmp = dir.join(format!(".{}.partial", name.to_string_lossy()));
+    let result = (|| -> std::io::Result<()> {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        write(&mut file)?;
+        file.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 /// `doc` prepared to be written as the file `path`: the folder is created, the document
@@ -63,7 +80,8 @@ pub fn prepare(
                     std::fs::create_dir_all(parent)
                         .map_err(|e| WriteMissionError::Io(parent.to_path_buf(), e))?;
                 }
-                write_atomically(&file, &text)?;
+                write_atomically(&file, |w| w.write_all(text.as_bytes()))
+                    .map_err(|e| WriteMissionError::Io(file.clone(), e))?;
                 written.push(file);
             }
         }

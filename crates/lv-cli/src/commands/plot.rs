@@ -104,6 +104,18 @@ fn table(rows: &[(String, String)]) -> String {
     h + "</table>\n"
 }
 
+/// "mean, perigee / apogee" of a record with `mean_alt_m`, `perigee_alt_m` and
+/// `apogee_alt_m` (an insertion or a target), km.
+fn orbit_altitudes_km(record: &Value) -> String {
+    let km = |key: &str| number(&(record[key].as_f64().map(|v| v / 1e3).into()), 3);
+    format!(
+        "{}, {} / {}",
+        km("mean_alt_m"),
+        km("perigee_alt_m"),
+        km("apogee_alt_m")
+    )
+}
+
 /// A number for a table, `-` when missing.
 fn number(v: &Value, digits: usize) -> String {
     v.as_f64()
@@ -145,12 +157,7 @@ fn flight_section(dir: &Path) -> Result<String> {
         ("inclination (deg)".into(), number(&i["inclination_deg"], 4)),
         (
             "orbit: mean, perigee / apogee altitude above the equatorial radius (km)".into(),
-            format!(
-                "{}, {} / {}",
-                number(&(i["mean_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
-                number(&(i["perigee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
-                number(&(i["apogee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3)
-            ),
+            orbit_altitudes_km(i),
         ),
         (
             "max dynamic pressure (kPa) at (s)".into(),
@@ -172,12 +179,7 @@ fn flight_section(dir: &Path) -> Result<String> {
     if !t.is_null() {
         rows.push((
             "target: mean, perigee / apogee altitude (km)".into(),
-            format!(
-                "{}, {} / {}",
-                number(&(t["mean_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
-                number(&(t["perigee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3),
-                number(&(t["apogee_alt_m"].as_f64().map(|v| v / 1e3).into()), 3)
-            ),
+            orbit_altitudes_km(t),
         ));
         rows.push((
             "miss: perigee, apogee altitude (m), inclination (deg)".into(),
