@@ -38,6 +38,12 @@ pub enum FlightStatus {
 }
 
 impl FlightStatus {
+    /// Whether the flight ended as its plan says (at insertion, orbital or not, or at
+    /// `flight.end_time_s`): false for `impact` and `diverged` (`lvs run`'s exit code 3).
+    pub fn ended_as_planned(&self) -> bool {
+        !matches!(self, Self::Impact | Self::Diverged { .. })
+    }
+
     /// Short name (`orbit`, `suborbital`, `impact`, `diverged`).
     pub fn name(&self) -> &'static str {
         match self {

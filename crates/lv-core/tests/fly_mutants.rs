@@ -303,14 +303,10 @@ fn fly_mutant(
     };
     for dof in [Dof::Three, Dof::Six] {
         let f = fly(&mission, FlightOptions { dof });
-        let code = match &f.status {
-            FlightStatus::Diverged { reason } => {
-                prop_assert!(!reason.is_empty());
-                3
-            }
-            FlightStatus::Impact => 3,
-            FlightStatus::Orbit | FlightStatus::Suborbital | FlightStatus::Ended => 0,
-        };
+        if let FlightStatus::Diverged { reason } = &f.status {
+            prop_assert!(!reason.is_empty());
+        }
+        let code = if f.status.ended_as_planned() { 0 } else { 3 };
         count(format!("flown: {} (exit {code})", f.status.name()));
         prop_assert!(!f.rows.is_empty(), "{name} {dof:?}: no rows");
         let bound = lv_core::mission::MAX_OUTPUT_ROWS as usize + 2 * f.events.len() + 2;

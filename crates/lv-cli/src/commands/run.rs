@@ -82,18 +82,17 @@ pub fn run(
 /// Exit code 3 for a flight that ended in `impact` before its plan ended, or `diverged`.
 pub fn ended_as_planned(flight: &lv_core::flight::Flight) -> Result<()> {
     use lv_core::flight::FlightStatus;
-    match &flight.status {
-        FlightStatus::Impact => Err(crate::error::FlightEndedEarly(format!(
-            "the flight ended in impact at {} s, before its plan ended (outputs written)",
-            flight.events.last().map_or(f64::NAN, |e| e.t_s)
-        ))
-        .into()),
-        FlightStatus::Diverged { reason } => Err(crate::error::FlightEndedEarly(format!(
-            "the flight diverged: {reason} (outputs written)"
-        ))
-        .into()),
-        FlightStatus::Orbit | FlightStatus::Suborbital | FlightStatus::Ended => Ok(()),
+    if flight.status.ended_as_planned() {
+        return Ok(());
     }
+    let why = match &flight.status {
+        FlightStatus::Diverged { reason } => format!("the flight diverged: {reason}"),
+        _ => format!(
+            "the flight ended in impact at {} s, before its plan ended",
+            flight.events.last().map_or(f64::NAN, |e| e.t_s)
+        ),
+    };
+    Err(crate::error::FlightEndedEarly(format!("{why} (outputs written)")).into())
 }
 
 fn print_summary(

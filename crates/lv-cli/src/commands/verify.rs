@@ -297,10 +297,7 @@ fn compare(case: &CheckCase, out_dir: &Path) -> Result<Vec<Comparison>> {
         FileSource::Static(NESC_FILES),
     )?;
     let flight = fly(&mission, FlightOptions { dof: Dof::Six });
-    if matches!(
-        flight.status,
-        lv_core::flight::FlightStatus::Impact | lv_core::flight::FlightStatus::Diverged { .. }
-    ) {
+    if !flight.status.ended_as_planned() {
         return Err(crate::error::FlightEndedEarly(format!(
             "{}: the flight stopped early ({}: {:?})",
             case.name,
