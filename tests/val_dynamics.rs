@@ -3,7 +3,7 @@
 use lv_core::dynamics::{clock_ignition_s, Dof, PhaseContext, RigidBodyState, StateVector};
 use lv_core::frames::{dcm_from_quat, geodetic_to_ecef, Geodetic, Matrix3, Quaternion, Vector3};
 use lv_core::guidance::{Guidance, GuidanceMode};
-use lv_core::integrate::rk4_step;
+use lv_core::integrate::{step_fixed, Method, Point};
 use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
 use lv_core::vehicle::G0_M_S2;
 
@@ -40,11 +40,12 @@ fn context<'a>(
 
 fn propagate(ctx: &PhaseContext, x0: StateVector, t_end: f64, h: f64) -> StateVector {
     let n = (t_end / h).round() as usize;
-    let mut x = x0;
+    let mut p = Point::at(ctx, 0.0, x0).unwrap();
     for i in 0..n {
-        x = rk4_step(ctx, i as f64 * h, &x, h).unwrap();
+        p.t_s = i as f64 * h;
+        p = step_fixed(ctx, Method::Rk4, &p, h).unwrap().end;
     }
-    x
+    p.y
 }
 
 /// A near-circular 741 km orbit at 98.3° as ECEF position and Earth-relative velocity.

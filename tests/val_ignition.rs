@@ -110,7 +110,7 @@ fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apoge
                 let t_nom = event_time(&nominal, "stage4_ignition");
                 assert_eq!(t_ign < t_nom, delta < 0.0, "{t_ign} vs {t_nom}");
             } else {
-                assert_eq!(t_ign, 500.5554670472699);
+                assert_eq!(t_ign, 500.5554670277255);
             }
             // Stage 4 starts 109 s before the coast apogee and climbs under power: on either
             // rule the insertion altitude moves with the coast apogee (within 25 %).
@@ -143,8 +143,8 @@ fn ignition_rules_are_validated_with_their_key_paths() {
     let base = lv_core::mission::DEFAULT_MISSION_TOML;
     let cases = [
         (
-            "trigger = \"clock\"\ntime_s = 500.5554670472699",
-            "trigger = \"apogee\"\ntime_s = 500.5554670472699",
+            "trigger = \"clock\"\ntime_s = 500.5554670277255",
+            "trigger = \"apogee\"\ntime_s = 500.5554670277255",
             None,
         ),
         (

@@ -16,6 +16,7 @@ use crate::frames::{
     Quaternion, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
+use crate::integrate::OdeSystem;
 use crate::model::Mission;
 use crate::vehicle::MassProperties;
 use nalgebra::SVector;
@@ -181,6 +182,40 @@ impl<'a> PhaseContext<'a> {
             ignition_s,
         }
     }
+}
+
+/// The equations of motion as the integrator sees them: the derivative with its
+/// [`Diagnostics`], and the attitude quaternion (entries 6–9) scaled back to unit length
+/// after every step so that it cannot drift.
+impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
+    type Aux = Diagnostics;
+    type Error = FlightError;
+
+    fn derivative(
+        &self,
+        t_s: f64,
+        y: &StateVector,
+    ) -> Result<(StateVector, Diagnostics), FlightError> {
+        derivative(self, t_s, y)
+    }
+
+    fn post_step(&self, y: &mut StateVector) {
+        let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
+        for i in 6..10 {
+            y[i] /= n;
+        }
+    }
+}
+
+/// Absolute tolerance of each state component for the adaptive method at relative
+/// tolerance `rtol`: 10⁶·rtol m of position, 10³·rtol m/s of velocity, rtol of the
+/// quaternion, rad/s and rad (1 mm, 1 µm/s and 10⁻⁹ at the default 10⁻⁹).
+pub fn absolute_tolerance(rtol: f64) -> StateVector {
+    StateVector::from_fn(|i, _| match i {
+        0..=2 => 1e6 * rtol,
+        3..=5 => 1e3 * rtol,
+        _ => rtol,
+    })
 }
 
 /// Everything computed with the derivative, for output and events.

@@ -83,4 +83,10 @@ pub enum FlightError {
         /// Mission time, s.
         t_s: f64,
     },
+    /// The adaptive integrator could not take a step within its tolerance.
+    #[error("integrator.relative_tolerance: {reason}")]
+    Integrator {
+        /// Why (where, and the step and error reached).
+        reason: String,
+    },
 }

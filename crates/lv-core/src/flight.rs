@@ -1,12 +1,16 @@
 //! The flight sequencer: phases, events and staging, from lift-off to insertion.
 //!
-//! It steps the equations of motion ([`crate::dynamics`]) with fixed-step RK4 (the
-//! paper's method), landing every step boundary exactly on scheduled events (ignitions,
-//! separations, burnouts, pitch-over, steering changes, timed fairing jettison, output
-//! times) and locating condition events (lift-off, fairing jettison by altitude or dynamic
-//! pressure, apogee, impact) by bisection inside the step where their sign changes.
+//! It steps the equations of motion ([`crate::dynamics`]) with the integrator of
+//! [`crate::integrate`] (fixed-step RK4, the paper's method, or adaptive Dormand–Prince),
+//! landing every step boundary exactly on scheduled events (ignitions, separations,
+//! burnouts, pitch-over, steering changes, timed fairing jettison, output times) and
+//! locating condition events (lift-off, fairing jettison by altitude or dynamic pressure,
+//! apogee, apogee-relative ignition, impact) on the dense output of the step where their
+//! sign changes. The sequencer keeps the schedule, the conditions and the recording.
 
-use crate::dynamics::{derivative, Diagnostics, Dof, PhaseContext, RigidBodyState, StateVector};
+use crate::dynamics::{
+    absolute_tolerance, Diagnostics, Dof, PhaseContext, RigidBodyState, StateVector, STATE_LEN,
+};
 use crate::error::FlightError;
 use crate::frames::{
     dcm_from_quat, dcm_ned_from_ecef, ecef_to_geodetic, euler321_from_quat, flight_path_angle_rad,
@@ -14,7 +18,10 @@ use crate::frames::{
     Euler321, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
-use crate::integrate::{dopri5_step_from, rk4_step_from};
+use crate::integrate::{
+    locate_crossing, step_adaptive, step_fixed, AdaptiveStep, Method, OdeSystem, Point, Step,
+    StepError, StepOptions,
+};
 use crate::model::{BodyRateFrame, IgnitionRule, IntegratorMethod, Mission, SteeringLaw};
 use crate::orbit::OrbitalElements;
 use crate::vehicle::G0_M_S2;
@@ -204,6 +211,9 @@ pub struct Flight {
     pub max_axial_accel_g: (f64, f64),
     /// Derivative evaluations where Mach, α or β lay outside the aero table.
     pub aero_outside_table_count: usize,
+    /// Adaptive steps taken at the shortest step with the error still above
+    /// `integrator.relative_tolerance` (across a discontinuity no event lands on).
+    pub steps_above_tolerance: usize,
 }
 
 /// Options of one run.
@@ -272,6 +282,8 @@ struct Simulation<'m> {
     max_axial: (f64, f64),
     past_max_q: bool,
     aero_outside: usize,
+    /// See [`Flight::steps_above_tolerance`].
+    steps_above_tolerance: usize,
     /// Next trial step of the adaptive method, s.
     adaptive_h: f64,
     /// Mass properties of the attached parts other than the active stage.
@@ -286,6 +298,38 @@ struct Simulation<'m> {
 
 /// Longest step the adaptive method may take, s.
 const ADAPTIVE_MAX_STEP_S: f64 = 10.0;
+/// Shortest step the adaptive method may shrink to before the flight ends `diverged`, s.
+pub const ADAPTIVE_MIN_STEP_S: f64 = 1e-6;
+/// Most attempts at one adaptive step.
+const ADAPTIVE_MAX_ATTEMPTS: u32 = 50;
+/// Width of the bracket a condition event's time is located to, s.
+const EVENT_TIME_TOLERANCE_S: f64 = 1e-9;
+
+/// The state, derivative and diagnostics of the flight at one instant.
+type FlightPoint = Point<STATE_LEN, Diagnostics>;
+
+/// The dense output of `step` at `t_s`, with the dynamics' post-step hook (the attitude
+/// quaternion at unit length) and its derivative.
+fn dense_point(
+    ctx: &PhaseContext,
+    step: &Step<STATE_LEN, Diagnostics>,
+    t_s: f64,
+) -> Result<FlightPoint, FlightError> {
+    let mut y = step.interpolate(t_s);
+    ctx.post_step(&mut y);
+    Point::at(ctx, t_s, y)
+}
+
+impl From<StepError<FlightError>> for FlightError {
+    fn from(e: StepError<FlightError>) -> Self {
+        match e {
+            StepError::System(e) => e,
+            other => FlightError::Integrator {
+                reason: other.to_string(),
+            },
+        }
+    }
+}
 
 impl<'m> Simulation<'m> {
     fn new(mission: &'m Mission, options: FlightOptions) -> Self {
@@ -351,6 +395,7 @@ impl<'m> Simulation<'m> {
             max_axial: (0.0, 0.0),
             past_max_q: false,
             aero_outside: 0,
+            steps_above_tolerance: 0,
             adaptive_h: mission.integrator.step_s,
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
@@ -481,13 +526,13 @@ impl<'m> Simulation<'m> {
         let mut steps = 0_u64;
         // Lift-off at t = 0 when the thrust already exceeds the weight (derived again: the
         // state no longer stands on the pad).
-        let mut current = derivative(&self.context(), 0.0, &self.x)?;
-        if self.on_pad && current.1.thrust_minus_weight_n > 0.0 {
+        let mut current = Point::at(&self.context(), 0.0, self.x)?;
+        if self.on_pad && current.aux.thrust_minus_weight_n > 0.0 {
             self.on_pad = false;
             self.record_event(EventKind::Liftoff);
-            current = derivative(&self.context(), 0.0, &self.x)?;
+            current = Point::at(&self.context(), 0.0, self.x)?;
         }
-        self.rows.push(self.row_with(current.1));
+        self.rows.push(self.row_with(current.aux));
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
         while self.status.is_none() {
@@ -503,7 +548,7 @@ impl<'m> Simulation<'m> {
             }
             steps += 1;
             let ctx = self.context();
-            let (k1, d) = current;
+            let d = &current.aux;
             let coasting = d.thrust_n <= 0.0 && d.geodetic.alt_m > 120_000.0;
             let integ = &self.mission.integrator;
             let h_nominal = match (integ.method, self.options.dof, coasting) {
@@ -522,69 +567,91 @@ impl<'m> Simulation<'m> {
             // The step ends exactly on the nearest boundary when one is within reach.
             let boundary = next_event.min(next_output).min(max_time);
             let remaining = boundary - self.t_s;
-            let (mut h, mut lands_on) = if remaining <= h_nominal * (1.0 + 1e-9) {
+            let adaptive = integ.method == IntegratorMethod::Adaptive;
+            let (h, mut lands_on) = if remaining <= h_nominal * (1.0 + 1e-9) {
                 (remaining, Some(boundary))
+            } else if adaptive && remaining < 2.0 * h_nominal {
+                // Two equal steps to the boundary rather than a full one and a sliver.
+                (0.5 * remaining, None)
             } else {
                 (h_nominal, None)
             };
             let mut next_adaptive_h = self.adaptive_h;
-            let mut x1 = match self.mission.integrator.method {
-                IntegratorMethod::Rk4 => rk4_step_from(&ctx, self.t_s, &self.x, &k1, h)?,
+            let mut above_tolerance = false;
+            let step = match integ.method {
+                IntegratorMethod::Rk4 => step_fixed(&ctx, Method::Rk4, &current, h)?,
                 IntegratorMethod::Adaptive => {
-                    // Shrink until the error estimate is within tolerance; the next step
-                    // grows again from the accepted one.
-                    let rtol = self.mission.integrator.relative_tolerance;
-                    loop {
-                        let (y, err) = dopri5_step_from(&ctx, self.t_s, &self.x, &k1, h, rtol)?;
-                        if err <= 1.0 || h < 1e-6 {
-                            let grow = if err > 0.0 { 0.9 * err.powf(-0.2) } else { 5.0 };
-                            next_adaptive_h = (h * grow.clamp(0.2, 5.0)).min(ADAPTIVE_MAX_STEP_S);
-                            break y;
-                        }
-                        h *= (0.9 * err.powf(-0.2)).clamp(0.1, 0.9);
+                    let options = StepOptions {
+                        relative_tolerance: integ.relative_tolerance,
+                        absolute_tolerance: absolute_tolerance(integ.relative_tolerance),
+                        min_step_s: ADAPTIVE_MIN_STEP_S,
+                        max_step_s: ADAPTIVE_MAX_STEP_S,
+                        max_attempts: ADAPTIVE_MAX_ATTEMPTS,
+                        accept_at_min_step: true,
+                    };
+                    let AdaptiveStep { step, report } =
+                        step_adaptive(&ctx, Method::DormandPrince54, &current, h, &options)?;
+                    // A step cut short to land on a boundary keeps the trial step for the
+                    // next one; a step the error shortened starts from the proposal.
+                    next_adaptive_h = if lands_on.is_some() && report.attempts == 1 {
+                        report.h_next_s.max(self.adaptive_h)
+                    } else {
+                        report.h_next_s
+                    };
+                    if report.attempts > 1 {
                         lands_on = None;
                     }
+                    above_tolerance = !report.tolerance_met;
+                    step
                 }
             };
-            let mut end = derivative(&ctx, self.t_s + h, &x1)?;
-            // Condition events: the earliest sign change within the step, by bisection.
-            let mut fired: Option<Condition> = None;
+            let mut end = step.end.clone();
+            // Condition events: the earliest sign change within the step, located on the
+            // step's dense output; the state there is the interpolated one.
+            let mut fired: Option<(Condition, f64)> = None;
             for c in self.conditions().into_iter().flatten() {
-                let g0 = self.condition_value(c, &self.x, &d);
-                let g1 = self.condition_value(c, &x1, &end.1);
-                if self.crosses(c, g0, g1, &x1) {
-                    let (mut lo, mut hi) = (0.0, h);
-                    let mut x_hi = x1;
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        let xm = rk4_step_from(&ctx, self.t_s, &self.x, &k1, mid)?;
-                        let (_, dm) = derivative(&ctx, self.t_s + mid, &xm)?;
-                        if self.condition_value(c, &xm, &dm) >= 0.0 {
-                            hi = mid;
-                            x_hi = xm;
-                        } else {
-                            lo = mid;
-                        }
-                        if hi - lo < 1e-7 {
-                            break;
-                        }
-                    }
-                    if hi < h || fired.is_none() {
-                        h = hi;
-                        x1 = x_hi;
-                        end = derivative(&ctx, self.t_s + h, &x1)?;
-                        fired = Some(c);
-                        lands_on = None;
-                    }
+                let g0 = self.condition_value(c, &current.y, &current.aux);
+                let g1 = self.condition_value(c, &end.y, &end.aux);
+                if !self.crosses(c, g0, g1, &end.y) {
+                    continue;
+                }
+                let crossing = locate_crossing(
+                    |t_s| {
+                        let p = dense_point(&ctx, &step, t_s)?;
+                        Ok::<_, FlightError>(self.condition_value(c, &p.y, &p.aux))
+                    },
+                    (step.t0_s, g0),
+                    (step.t1_s(), g1),
+                    EVENT_TIME_TOLERANCE_S,
+                )?;
+                let t_event = crossing.t_at_or_above_s;
+                let earliest = match fired {
+                    None => true,
+                    Some((_, t_first)) => t_event < t_first,
+                };
+                if earliest {
+                    fired = Some((c, t_event));
                 }
             }
-            if x1.iter().any(|v| !v.is_finite()) {
-                return Err(FlightError::NonFinite { t_s: self.t_s + h });
+            let fired = match fired {
+                Some((c, t_event)) => {
+                    if t_event < step.t1_s() {
+                        end = dense_point(&ctx, &step, t_event)?;
+                        lands_on = Some(t_event);
+                    }
+                    Some(c)
+                }
+                None => None,
+            };
+            if end.y.iter().any(|v| !v.is_finite()) {
+                return Err(FlightError::NonFinite { t_s: end.t_s });
             }
             self.adaptive_h = next_adaptive_h;
-            self.t_s = lands_on.unwrap_or(self.t_s + h);
-            self.x = x1;
-            self.track_extremes(&end.1, true);
+            self.steps_above_tolerance += usize::from(above_tolerance);
+            self.t_s = lands_on.unwrap_or(step.t1_s());
+            end.t_s = self.t_s;
+            self.x = end.y;
+            self.track_extremes(&end.aux, true);
             let output_due = self.t_s == next_output;
             if output_due {
                 outputs_done += 1;
@@ -599,12 +666,12 @@ impl<'m> Simulation<'m> {
             self.schedule.retain(|e| e.0 > self.t_s);
             if fired.is_none() && due.is_empty() {
                 if output_due {
-                    self.rows.push(self.row_with(end.1));
+                    self.rows.push(self.row_with(end.aux));
                 }
                 current = end;
             } else {
                 // The state arriving, under the configuration before the events.
-                let arriving = self.row_with(end.1);
+                let arriving = self.row_with(end.aux);
                 let events_before = self.events.len();
                 if let Some(c) = fired {
                     self.apply_condition(c);
@@ -614,12 +681,12 @@ impl<'m> Simulation<'m> {
                 }
                 // Events change the configuration (mass, thrust, law): derive again.
                 self.refresh_fixed_mass();
-                current = derivative(&self.context(), self.t_s, &self.x)?;
-                self.track_extremes(&current.1, false);
+                current = Point::at(&self.context(), self.t_s, self.x)?;
+                self.track_extremes(&current.aux, false);
                 // An event time gets the row just after its events, preceded by the
                 // arriving row where the two differ (a step in mass or thrust).
                 if self.events.len() > events_before || output_due {
-                    let after = self.row_with(current.1);
+                    let after = self.row_with(current.aux);
                     if arriving != after {
                         self.rows.push(arriving);
                     }
@@ -844,6 +911,7 @@ impl<'m> Simulation<'m> {
             max_qbar: self.max_qbar,
             max_axial_accel_g: self.max_axial,
             aero_outside_table_count: self.aero_outside,
+            steps_above_tolerance: self.steps_above_tolerance,
         }
     }
 }

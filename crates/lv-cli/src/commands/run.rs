@@ -197,6 +197,15 @@ fn print_summary(
             f.aero_outside_table_count
         )?;
     }
+    if f.steps_above_tolerance > 0 {
+        writeln!(
+            out,
+            "\nwarning: {} adaptive steps were taken at the shortest step ({} s) with the error \
+             still above integrator.relative_tolerance (a discontinuity no event lands on)",
+            f.steps_above_tolerance,
+            lv_core::flight::ADAPTIVE_MIN_STEP_S
+        )?;
+    }
     writeln!(
         out,
         "\nwrote {} and {}",

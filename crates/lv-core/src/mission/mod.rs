@@ -478,7 +478,7 @@ mod tests {
         assert!((m.vehicle.glow_kg() - glow).abs() < 1e-9);
         assert_eq!(
             m.flight.clock_ignition_s(),
-            vec![Some(0.0), Some(62.0), Some(130.0), Some(500.5554670472699)]
+            vec![Some(0.0), Some(62.0), Some(130.0), Some(500.5554670277255)]
         );
         assert_eq!(m.sensitivity.len(), 11);
         assert!(m.estimates.len() >= 10);
@@ -563,7 +563,7 @@ mod tests {
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
         assert_eq!(
             changed.flight.clock_ignition_s()[3],
-            Some(500.5554670472699 + 5.0)
+            Some(500.5554670277255 + 5.0)
         );
         // A change that breaks a rule is caught by the same checks as a file.
         doc.apply(
