@@ -11,7 +11,7 @@
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, EventKind, Flight, FlightEvent, TrajectoryRow};
 use lv_core::mission::{Mission, MissionDocument};
-use lv_core::vehicle::G0_M_S2;
+use lv_core::vehicle::{StageNumber, G0_M_S2};
 use std::path::Path;
 
 fn missions() -> Vec<(String, Mission)> {
@@ -43,7 +43,7 @@ fn time_of(f: &Flight, kind: EventKind, t_s: f64, after: bool) -> Option<f64> {
 }
 
 struct Expected {
-    stage: usize,
+    stage: StageNumber,
     mass_kg: f64,
     thrust_n: f64,
     axial_accel_g: f64,
@@ -58,7 +58,14 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
         if k == 0 {
             Some(0.0)
         } else {
-            time_of(f, EventKind::Ignition { stage: k + 1 }, t, after)
+            time_of(
+                f,
+                EventKind::Ignition {
+                    stage: StageNumber::of_index(k),
+                },
+                t,
+                after,
+            )
         }
     };
     let bottom = (0..v.stages.len())
@@ -78,7 +85,15 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
     }
     let d = &r.diagnostics;
     let stage = &v.stages[bottom];
-    let burnt_out = time_of(f, EventKind::Burnout { stage: bottom + 1 }, t, after).is_some();
+    let burnt_out = time_of(
+        f,
+        EventKind::Burnout {
+            stage: StageNumber::of_index(bottom),
+        },
+        t,
+        after,
+    )
+    .is_some();
     let thrust_n = match ignition(bottom) {
         Some(t0) if !burnt_out => {
             let p_pa = m.atmosphere.state_at(d.geodetic.alt_m).unwrap().pressure_pa;
@@ -95,7 +110,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
     };
     let nozzle = d.tvc_rad[0].cos() * d.tvc_rad[1].cos();
     Expected {
-        stage: bottom + 1,
+        stage: StageNumber::of_index(bottom),
         mass_kg,
         thrust_n,
         axial_accel_g: (thrust_n * nozzle + aero_axial_n) / (mass_kg * G0_M_S2),

@@ -216,7 +216,11 @@ impl Mission {
         let n = flight.rows.len();
         let t_s: Vec<f64> = flight.rows.iter().map(|r| r.t_s).collect();
         let phase: Vec<String> = flight.rows.iter().map(|r| r.phase.to_string()).collect();
-        let stage: Vec<i64> = flight.rows.iter().map(|r| r.stage as i64).collect();
+        let stage: Vec<i64> = flight
+            .rows
+            .iter()
+            .map(|r| r.stage.number() as i64)
+            .collect();
         let mut numbers = Array2::<f64>::zeros((n, TRAJECTORY_NUMBERS));
         for (k, r) in flight.rows.iter().enumerate() {
             for (j, v) in trajectory_numbers(r).into_iter().enumerate() {

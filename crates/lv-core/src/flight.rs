@@ -17,14 +17,14 @@ use crate::frames::{
     geodetic_to_ecef, heading_rad, quat_from_dcm, quat_from_euler321, transport_rate_ned_rad_s,
     Euler321, Vector3,
 };
-use crate::guidance::{Guidance, GuidanceMode};
+use crate::guidance::{Guidance, GuidanceMode, GuidancePhase};
 use crate::integrate::{
     locate_crossing, step_adaptive, step_fixed, AdaptiveStep, Method, OdeSystem, Point, Step,
     StepError, StepOptions,
 };
 use crate::model::{BodyRateFrame, IgnitionRule, IntegratorMethod, Mission, SteeringLaw};
 use crate::orbit::OrbitalElements;
-use crate::vehicle::G0_M_S2;
+use crate::vehicle::{StageNumber, G0_M_S2};
 
 /// How the flight ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,21 +80,21 @@ pub enum EventKind {
     },
     /// A stage ignited (`stageN_ignition`).
     Ignition {
-        /// Stage number, from 1.
-        stage: usize,
+        /// The stage.
+        stage: StageNumber,
     },
     /// A stage separated (`stageN_separation`, or `stageN_separation_with_X_kg_unburnt`
     /// when it still held propellant).
     Separation {
-        /// Stage number, from 1.
-        stage: usize,
+        /// The stage.
+        stage: StageNumber,
         /// Propellant it took with it, kg.
         unburnt_kg: f64,
     },
     /// A stage's motor burnt out (`stageN_burnout`).
     Burnout {
-        /// Stage number, from 1.
-        stage: usize,
+        /// The stage.
+        stage: StageNumber,
     },
     /// The fairing was jettisoned (`fairing_jettison`).
     FairingJettison,
@@ -157,10 +157,10 @@ impl FlightEvent {
 pub struct TrajectoryRow {
     /// Mission time, s.
     pub t_s: f64,
-    /// Guidance phase name.
-    pub phase: &'static str,
-    /// Bottom stage (1-based).
-    pub stage: usize,
+    /// The guidance law in force.
+    pub phase: GuidancePhase,
+    /// The bottom stage.
+    pub stage: StageNumber,
     /// State.
     pub state: RigidBodyState,
     /// Derived quantities.
@@ -444,10 +444,12 @@ impl<'m> Simulation<'m> {
             return [Some(Condition::Liftoff), None, None, None, None];
         }
         // The next stage up, when it ignites at an offset from apogee.
-        let next = self.bottom + 1;
-        let apogee_ignition = match self.mission.flight.ignition.get(next) {
-            Some(IgnitionRule::Apogee { offset_s }) if !self.ignition_s[next].is_finite() => {
-                Some(Condition::ApogeeIgnition(next, *offset_s))
+        let next = StageNumber::of_index(self.bottom).above();
+        let apogee_ignition = match self.mission.flight.ignition_of(next) {
+            Some(IgnitionRule::Apogee { offset_s })
+                if !self.ignition_s[next.index()].is_finite() =>
+            {
+                Some(Condition::ApogeeIgnition(next.index(), *offset_s))
             }
             _ => None,
         };
@@ -762,10 +764,12 @@ impl<'m> Simulation<'m> {
             self.schedule.insert(at, (burnout, Scheduled::Burnout(k)));
         }
         self.record_event(EventKind::Separation {
-            stage: below + 1,
+            stage: StageNumber::of_index(below),
             unburnt_kg: unburnt,
         });
-        self.record_event(EventKind::Ignition { stage: k + 1 });
+        self.record_event(EventKind::Ignition {
+            stage: StageNumber::of_index(k),
+        });
     }
 
     /// Enters steering phase `i`.
@@ -801,20 +805,23 @@ impl<'m> Simulation<'m> {
                 if self.active == Some(k) {
                     self.active_burning = false;
                 }
-                self.record_event(EventKind::Burnout { stage: k + 1 });
-                if k + 1 == self.mission.vehicle.stages.len() {
+                let stage = StageNumber::of_index(k);
+                self.record_event(EventKind::Burnout { stage });
+                if self.mission.vehicle.is_last(stage) {
                     self.insert();
                 }
                 // The stage above may ignite after a coast from this burnout.
+                let above = stage.above();
                 if let Some(IgnitionRule::AfterBurnout { delay_s }) =
-                    self.mission.flight.ignition.get(k + 1)
+                    self.mission.flight.ignition_of(above)
                 {
                     if *delay_s == 0.0 {
-                        self.ignite(k + 1);
+                        self.ignite(above.index());
                     } else {
                         let t = self.t_s + delay_s;
                         let at = self.schedule.partition_point(|e| e.0 < t);
-                        self.schedule.insert(at, (t, Scheduled::Ignition(k + 1)));
+                        self.schedule
+                            .insert(at, (t, Scheduled::Ignition(above.index())));
                     }
                 }
             }
@@ -875,8 +882,8 @@ impl<'m> Simulation<'m> {
         let q_body_from_ned = d.q_body_from_ecef * quat_from_dcm(&c_ned).inverse();
         TrajectoryRow {
             t_s: self.t_s,
-            phase: mode_name(&self.mode),
-            stage: self.bottom + 1,
+            phase: self.mode.phase(),
+            stage: StageNumber::of_index(self.bottom),
             state: s,
             diagnostics: d,
             v_inertial_ecef,
@@ -955,16 +962,5 @@ fn initial_state(mission: &Mission) -> RigidBodyState {
         q_body_from_ecef: q0,
         w_body_rad_s,
         tvc_rad: [0.0, 0.0],
-    }
-}
-
-fn mode_name(mode: &GuidanceMode) -> &'static str {
-    match mode {
-        GuidanceMode::Vertical => "vertical",
-        GuidanceMode::Pitchover => "pitchover",
-        GuidanceMode::GravityTurn => "gravity_turn",
-        GuidanceMode::InertialHold { .. } => "inertial_hold",
-        GuidanceMode::PitchProgram { .. } => "pitch_program",
-        GuidanceMode::LocalHorizontal { .. } => "local_horizontal",
     }
 }

@@ -37,6 +37,59 @@ pub enum GuidanceMode {
     },
 }
 
+/// The guidance law in force, as the trajectory's `phase` column names it
+/// ([`std::fmt::Display`]: `vertical`, `pitchover`, `gravity_turn`, `inertial_hold`,
+/// `pitch_program`, `local_horizontal`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum GuidancePhase {
+    /// [`GuidanceMode::Vertical`].
+    Vertical,
+    /// [`GuidanceMode::Pitchover`].
+    Pitchover,
+    /// [`GuidanceMode::GravityTurn`].
+    GravityTurn,
+    /// [`GuidanceMode::InertialHold`].
+    InertialHold,
+    /// [`GuidanceMode::PitchProgram`].
+    PitchProgram,
+    /// [`GuidanceMode::LocalHorizontal`].
+    LocalHorizontal,
+}
+
+impl GuidancePhase {
+    /// The name in the outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Vertical => "vertical",
+            Self::Pitchover => "pitchover",
+            Self::GravityTurn => "gravity_turn",
+            Self::InertialHold => "inertial_hold",
+            Self::PitchProgram => "pitch_program",
+            Self::LocalHorizontal => "local_horizontal",
+        }
+    }
+}
+
+impl std::fmt::Display for GuidancePhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl GuidanceMode {
+    /// Which law this is, without its data.
+    pub fn phase(&self) -> GuidancePhase {
+        match self {
+            Self::Vertical => GuidancePhase::Vertical,
+            Self::Pitchover => GuidancePhase::Pitchover,
+            Self::GravityTurn => GuidancePhase::GravityTurn,
+            Self::InertialHold { .. } => GuidancePhase::InertialHold,
+            Self::PitchProgram { .. } => GuidancePhase::PitchProgram,
+            Self::LocalHorizontal { .. } => GuidancePhase::LocalHorizontal,
+        }
+    }
+}
+
 /// Guidance for one flight: the laws plus the target plane fixed at lift-off.
 #[derive(Debug, Clone)]
 pub struct Guidance {

@@ -6,6 +6,7 @@
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::frames::{wgs84, EarthRotation, Epoch, Geodetic, Vector3};
 use crate::params::{Dispersion, NamedParam};
+use crate::vehicle::numbered;
 use crate::vehicle::Vehicle;
 use serde::Deserialize;
 
@@ -152,12 +153,25 @@ pub struct FlightPlan {
     pub initial_state: Option<InitialState>,
     /// Time at which the flight ends (status `ended`), s.
     pub end_time_s: Option<f64>,
-    /// Ignition rule of stage k+1 at index k (index 0, stage 1, is lift-off: clock 0 s).
+    /// Ignition rule of each stage from stage 1 (lift-off: clock 0 s); see
+    /// [`FlightPlan::ignition_of`].
     pub ignition: Vec<IgnitionRule>,
     /// Fairing jettison.
     pub fairing_jettison: Option<FairingJettison>,
     /// Steering phases by start time.
     pub steering: Vec<SteeringPhase>,
+}
+
+impl FlightPlan {
+    /// The ignition rule of stage `n`, if the vehicle has it.
+    pub fn ignition_of(&self, n: crate::vehicle::StageNumber) -> Option<&IgnitionRule> {
+        self.ignition.get(n.index())
+    }
+
+    /// Each stage's ignition rule with its stage number, from stage 1.
+    pub fn ignitions(&self) -> impl Iterator<Item = (crate::vehicle::StageNumber, &IgnitionRule)> {
+        numbered(&self.ignition)
+    }
 }
 
 /// The motion at the launch point at t = 0, for a flight that starts in the air.

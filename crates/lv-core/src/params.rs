@@ -6,6 +6,7 @@
 //! `vehicle.stage[3].motor.isp_vac_s` is stage 4's Isp.
 
 use crate::mission::config::IgnitionTrigger;
+use crate::vehicle::StageNumber;
 use serde::Deserialize;
 use std::fmt;
 use toml::Value;
@@ -125,24 +126,31 @@ impl NamedParam {
         }
     }
 
+    /// The stage the parameter belongs to (an Isp or an ignition time).
+    pub fn stage(self) -> Option<StageNumber> {
+        let number = match self {
+            Self::Stage1Isp => 1,
+            Self::Stage2Isp | Self::Stage2Ignition => 2,
+            Self::Stage3Isp | Self::Stage3Ignition => 3,
+            Self::Stage4Isp | Self::Stage4Ignition => 4,
+            _ => return None,
+        };
+        StageNumber::new(number)
+    }
+
     /// The mission field the parameter acts on.
     pub fn key_path(self, doc: &Value) -> Result<KeyPath, ParamError> {
-        let stage_isp = |n: usize| format!("vehicle.stage[{}].motor.isp_vac_s", n - 1);
+        let stage = self.stage().unwrap_or(StageNumber::FIRST);
         let text = match self {
             Self::Glow => "vehicle.payload.mass_kg".to_string(),
-            Self::Stage1Isp => stage_isp(1),
-            Self::Stage2Isp => stage_isp(2),
-            Self::Stage3Isp => stage_isp(3),
-            Self::Stage4Isp => stage_isp(4),
+            Self::Stage1Isp | Self::Stage2Isp | Self::Stage3Isp | Self::Stage4Isp => {
+                format!("vehicle.stage[{}].motor.isp_vac_s", stage.index())
+            }
             Self::PitchoverStart => "flight.pitchover.start_s".into(),
             Self::PitchoverEnd => "flight.pitchover.end_s".into(),
             Self::TvcAngle => "flight.pitchover.angle_deg".into(),
             Self::Stage2Ignition | Self::Stage3Ignition | Self::Stage4Ignition => {
-                let stage = match self {
-                    Self::Stage2Ignition => 2,
-                    Self::Stage3Ignition => 3,
-                    _ => 4,
-                };
+                // The file's entry whose `stage` is this one.
                 let entries = KeyPath::parse("flight.ignition")?
                     .get(doc)
                     .and_then(Value::as_array)
@@ -151,7 +159,10 @@ impl NamedParam {
                     })?;
                 let index = entries
                     .iter()
-                    .position(|e| e.get("stage").and_then(Value::as_integer) == Some(stage))
+                    .position(|e| {
+                        e.get("stage").and_then(Value::as_integer)
+                            == i64::try_from(stage.number()).ok()
+                    })
                     .ok_or_else(|| {
                         ParamError::new(
                             self.name(),

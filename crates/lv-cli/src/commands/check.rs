@@ -53,7 +53,7 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         out,
         "stage name          gross_kg    prop_kg  inert_kg  isp_s  burn_s   m0_kg      mf_kg      dv_ideal_mps  T_avg_vac_kN  T_peak_vac_kN  T_avg_SL_kN  quoted_kN"
     )?;
-    for (k, (s, b)) in v.stages.iter().zip(&budget).enumerate() {
+    for ((stage, s), b) in v.numbered_stages().zip(&budget) {
         // A stage without a motor prints zeros for its motor columns.
         let (prop_kg, isp_s, burn_s) = s.propulsion.solid().map_or((0.0, 0.0, 0.0), |m| {
             (m.propellant_mass_kg, m.isp_vac_s, m.burn_time_s)
@@ -61,7 +61,7 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         writeln!(
             out,
             "{:<5} {:<12} {:>9.1} {:>10.1} {:>9.1} {:>6.1} {:>7.1} {:>9.1} {:>10.1} {:>13.1} {:>13.2} {:>14.2} {:>12.2} {:>10}",
-            k + 1,
+            stage,
             s.name,
             s.gross_mass_kg,
             prop_kg,

@@ -42,18 +42,17 @@ pub fn source_label(path: Option<&Path>) -> String {
 pub fn ignition_rules(m: &lv_core::mission::Mission) -> String {
     use lv_core::mission::IgnitionRule;
     m.flight
-        .ignition
-        .iter()
-        .enumerate()
+        .ignitions()
         .skip(1)
-        .map(|(k, rule)| match *rule {
-            IgnitionRule::Clock { time_s } => format!("stage {}: clock {time_s} s", k + 1),
+        .map(|(stage, rule)| match *rule {
+            IgnitionRule::Clock { time_s } => format!("stage {stage}: clock {time_s} s"),
             IgnitionRule::Apogee { offset_s } => {
-                format!("stage {}: apogee {offset_s:+.3} s", k + 1)
+                format!("stage {stage}: apogee {offset_s:+.3} s")
             }
-            IgnitionRule::AfterBurnout { delay_s } => {
-                format!("stage {}: {delay_s} s after stage {k} burnout", k + 1)
-            }
+            IgnitionRule::AfterBurnout { delay_s } => match stage.below() {
+                Some(below) => format!("stage {stage}: {delay_s} s after stage {below} burnout"),
+                None => format!("stage {stage}: {delay_s} s after burnout"),
+            },
         })
         .collect::<Vec<_>>()
         .join("; ")

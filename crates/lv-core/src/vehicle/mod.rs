@@ -16,7 +16,7 @@ pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
 pub use mass::{MassProperties, MassTable, PropellantGrain};
 pub use motor::{Propulsion, SolidMotor, ThrustShape};
-pub use stage::{Fairing, Stage, StageMassModel, Vehicle};
+pub use stage::{numbered, Fairing, Stage, StageMassModel, StageNumber, Vehicle};
 
 /// Standard gravity g0 used in Isp·g0, m/s² (exact by definition, CGPM 1901).
 pub const G0_M_S2: f64 = 9.806_65;

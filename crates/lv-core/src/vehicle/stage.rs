@@ -83,6 +83,62 @@ pub struct Fairing {
     pub diameter_m: f64,
 }
 
+/// A stage number as the mission file (`stage = 2`), the outputs (`stage2_ignition`, the
+/// trajectory's `stage` column) and the user count them: 1 is the bottom stage. The runtime
+/// arrays ([`Vehicle::stages`], `FlightPlan::ignition`) hold one entry per stage from stage
+/// 1, and [`StageNumber::index`] is the one way from a number to an entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct StageNumber(usize);
+
+impl StageNumber {
+    /// Stage 1, the bottom stage.
+    pub const FIRST: Self = Self(1);
+
+    /// Stage `number`; `None` for 0.
+    pub fn new(number: usize) -> Option<Self> {
+        (number >= 1).then_some(Self(number))
+    }
+
+    /// The stage held at `index` of a runtime array (index 0 is stage 1).
+    pub fn of_index(index: usize) -> Self {
+        Self(index + 1)
+    }
+
+    /// The number, from 1.
+    pub fn number(self) -> usize {
+        self.0
+    }
+
+    /// Its entry in a runtime array of one entry per stage from stage 1.
+    pub fn index(self) -> usize {
+        self.0 - 1
+    }
+
+    /// The stage above it.
+    pub fn above(self) -> Self {
+        Self(self.0 + 1)
+    }
+
+    /// The stage below it; `None` for stage 1.
+    pub fn below(self) -> Option<Self> {
+        Self::new(self.0 - 1)
+    }
+}
+
+/// The entries of a runtime array of one entry per stage, with their stage numbers.
+pub fn numbered<T>(per_stage: &[T]) -> impl Iterator<Item = (StageNumber, &T)> {
+    per_stage
+        .iter()
+        .enumerate()
+        .map(|(index, entry)| (StageNumber::of_index(index), entry))
+}
+
+impl std::fmt::Display for StageNumber {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
 /// The whole vehicle: stages bottom up, payload, fairing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
@@ -95,6 +151,21 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
+    /// Stage `n`, if the vehicle has it.
+    pub fn stage(&self, n: StageNumber) -> Option<&Stage> {
+        self.stages.get(n.index())
+    }
+
+    /// Each stage with its number, from stage 1.
+    pub fn numbered_stages(&self) -> impl Iterator<Item = (StageNumber, &Stage)> {
+        numbered(&self.stages)
+    }
+
+    /// Whether `n` is the top stage (its burnout is the insertion).
+    pub fn is_last(&self, n: StageNumber) -> bool {
+        n.number() == self.stages.len()
+    }
+
     /// Gross lift-off mass: every stage's gross mass, the payload and the fairing, kg.
     pub fn glow_kg(&self) -> f64 {
         self.stages.iter().map(|s| s.gross_mass_kg).sum::<f64>()

@@ -5,7 +5,7 @@ use crate::error::MissionError;
 use crate::frames::Vector3;
 use crate::mission::config::*;
 use crate::model::*;
-use crate::vehicle::Vehicle;
+use crate::vehicle::{numbered, StageNumber, Vehicle};
 
 pub(super) fn build_flight(
     ck: &Checker,
@@ -89,13 +89,15 @@ pub(super) fn build_flight(
     ignition[0] = Some(IgnitionRule::Clock { time_s: 0.0 });
     for (k, ig) in f.ignition.iter().enumerate() {
         let key = format!("flight.ignition[{k}]");
-        if !(2..=n).contains(&ig.stage) {
-            return Err(ck.err(
-                &format!("{key}.stage"),
-                format!("must be a stage number 2..={n}, got {}", ig.stage),
-            ));
-        }
-        if ignition[ig.stage - 1].is_some() {
+        let stage = StageNumber::new(ig.stage)
+            .filter(|s| (2..=n).contains(&s.number()))
+            .ok_or_else(|| {
+                ck.err(
+                    &format!("{key}.stage"),
+                    format!("must be a stage number 2..={n}, got {}", ig.stage),
+                )
+            })?;
+        if ignition[stage.index()].is_some() {
             return Err(ck.err(
                 &format!("{key}.stage"),
                 format!("stage {} is ignited twice", ig.stage),
@@ -133,34 +135,26 @@ pub(super) fn build_flight(
                 }
             }
         };
-        ignition[ig.stage - 1] = Some(rule);
+        ignition[stage.index()] = Some(rule);
     }
-    let ignition: Vec<IgnitionRule> = ignition
-        .into_iter()
-        .enumerate()
-        .map(|(i, t)| {
-            t.ok_or_else(|| {
-                ck.err(
-                    "flight.ignition",
-                    format!("no ignition for stage {}", i + 1),
-                )
-            })
+    let ignition: Vec<IgnitionRule> = numbered(&ignition)
+        .map(|(stage, t)| {
+            t.ok_or_else(|| ck.err("flight.ignition", format!("no ignition for stage {stage}")))
         })
         .collect::<Result<_, _>>()?;
     // Clock ignitions in stage order, and never a clock ignition after an event-triggered
     // one below it (its time would not be known).
-    let mut last_clock = (1, 0.0);
+    let mut last_clock = (StageNumber::FIRST, 0.0);
     let mut event_below = None;
-    for (k, rule) in ignition.iter().enumerate().skip(1) {
+    for (stage, rule) in numbered(&ignition).skip(1) {
         match rule.clock_time_s() {
             Some(t) => {
                 if let Some(e) = event_below {
                     return Err(ck.err(
                         "flight.ignition",
                         format!(
-                            "stage {} ignites on the clock above stage {e}, which ignites on \
-                             an event",
-                            k + 1
+                            "stage {stage} ignites on the clock above stage {e}, which \
+                             ignites on an event"
                         ),
                     ));
                 }
@@ -168,16 +162,14 @@ pub(super) fn build_flight(
                     return Err(ck.err(
                         "flight.ignition",
                         format!(
-                            "stage {} must ignite after stage {} ({} s), got {t} s",
-                            k + 1,
-                            last_clock.0,
-                            last_clock.1
+                            "stage {stage} must ignite after stage {} ({} s), got {t} s",
+                            last_clock.0, last_clock.1
                         ),
                     ));
                 }
-                last_clock = (k + 1, t);
+                last_clock = (stage, t);
             }
-            None => event_below = event_below.or(Some(k + 1)),
+            None => event_below = event_below.or(Some(stage)),
         }
     }
     let fairing_jettison = f
