@@ -607,14 +607,13 @@ impl<'m> Simulation<'m> {
                     step
                 }
             };
-            let mut end = step.end.clone();
             // Condition events: the earliest sign change within the step, located on the
             // step's dense output; the state there is the interpolated one.
             let mut fired: Option<(Condition, f64)> = None;
             for c in self.conditions().into_iter().flatten() {
                 let g0 = self.condition_value(c, &current.y, &current.aux);
-                let g1 = self.condition_value(c, &end.y, &end.aux);
-                if !self.crosses(c, g0, g1, &end.y) {
+                let g1 = self.condition_value(c, &step.end.y, &step.end.aux);
+                if !self.crosses(c, g0, g1, &step.end.y) {
                     continue;
                 }
                 let crossing = locate_crossing(
@@ -635,22 +634,21 @@ impl<'m> Simulation<'m> {
                     fired = Some((c, t_event));
                 }
             }
-            let fired = match fired {
-                Some((c, t_event)) => {
-                    if t_event < step.t1_s() {
-                        end = dense_point(&ctx, &step, t_event)?;
-                        lands_on = Some(t_event);
-                    }
-                    Some(c)
+            let step_end_s = step.t1_s();
+            let (fired, mut end) = match fired {
+                Some((c, t_event)) if t_event < step.t1_s() => {
+                    lands_on = Some(t_event);
+                    (Some(c), dense_point(&ctx, &step, t_event)?)
                 }
-                None => None,
+                Some((c, _)) => (Some(c), step.end),
+                None => (None, step.end),
             };
             if end.y.iter().any(|v| !v.is_finite()) {
                 return Err(FlightError::NonFinite { t_s: end.t_s });
             }
             self.adaptive_h = next_adaptive_h;
             self.steps_above_tolerance += usize::from(above_tolerance);
-            self.t_s = lands_on.unwrap_or(step.t1_s());
+            self.t_s = lands_on.unwrap_or(step_end_s);
             end.t_s = self.t_s;
             self.x = end.y;
             self.track_extremes(&end.aux, true);

@@ -54,8 +54,9 @@ impl<const N: usize, A> Point<N, A> {
     where
         S: OdeSystem<N, Aux = A>,
     {
-        let (dy, aux) = system.derivative(t_s, &y)?;
-        Ok(Self { t_s, y, dy, aux })
+        system
+            .derivative(t_s, &y)
+            .map(|(dy, aux)| Self { t_s, y, dy, aux })
     }
 }
 
@@ -225,8 +226,10 @@ pub struct Step<const N: usize, A> {
     pub h_s: f64,
     /// State at the start.
     pub y0: SVector<f64, N>,
-    /// Stage derivatives; the first is the derivative at the start.
-    k: [SVector<f64, N>; MAX_STAGES],
+    /// Derivative at the start.
+    dy0: SVector<f64, N>,
+    /// The interpolant's stage term (Shampine's h·Σ dⱼkⱼ; zero for Hermite).
+    stage_term: SVector<f64, N>,
     /// The end: state (after the system's post-step hook), derivative and quantities.
     pub end: Point<N, A>,
 }
@@ -242,7 +245,7 @@ impl<const N: usize, A> Step<N, A> {
     pub fn interpolate(&self, t_s: f64) -> SVector<f64, N> {
         let theta = (t_s - self.t0_s) / self.h_s;
         let h = self.h_s;
-        let dy0 = &self.k[0];
+        let dy0 = &self.dy0;
         match self.method.tableau().dense {
             DenseOutput::Hermite => {
                 let t2 = theta * theta;
@@ -252,18 +255,12 @@ impl<const N: usize, A> Step<N, A> {
                     + (3.0 * t2 - 2.0 * t3) * self.end.y
                     + ((t3 - t2) * h) * self.end.dy
             }
-            DenseOutput::Shampine(d) => {
+            DenseOutput::Shampine(_) => {
                 let r2 = self.end.y - self.y0;
                 let r3 = h * dy0 - r2;
                 let r4 = r2 - h * self.end.dy - r3;
-                let mut r5 = SVector::<f64, N>::zeros();
-                for (dj, kj) in d.iter().zip(&self.k) {
-                    if *dj != 0.0 {
-                        r5 += (h * dj) * kj;
-                    }
-                }
                 let u = 1.0 - theta;
-                self.y0 + theta * (r2 + u * (r3 + theta * (r4 + u * r5)))
+                self.y0 + theta * (r2 + u * (r3 + theta * (r4 + u * self.stage_term)))
             }
         }
     }
@@ -274,6 +271,60 @@ type ErrorEstimate<const N: usize> = Option<SVector<f64, N>>;
 
 /// One step of length `h_s` from `start`, and its error estimate when the method has one.
 fn attempt<S, const N: usize>(
+    system: &S,
+    method: Method,
+    start: &Point<N, S::Aux>,
+    h_s: f64,
+) -> Result<(Step<N, S::Aux>, ErrorEstimate<N>), S::Error>
+where
+    S: OdeSystem<N>,
+{
+    match method {
+        // The paper's method, stepped ~10⁴ times a flight: written out, bit for bit the
+        // tableau's arithmetic (tested), without the general loop's stage array.
+        Method::Rk4 => Ok((rk4_attempt(system, start, h_s)?, None)),
+        Method::DormandPrince54 => tableau_attempt(system, method, start, h_s),
+    }
+}
+
+/// [`tableau_attempt`] for RK4, written out.
+fn rk4_attempt<S, const N: usize>(
+    system: &S,
+    start: &Point<N, S::Aux>,
+    h_s: f64,
+) -> Result<Step<N, S::Aux>, S::Error>
+where
+    S: OdeSystem<N>,
+{
+    let (t0, y0, k1) = (start.t_s, &start.y, &start.dy);
+    let half = 0.5 * h_s;
+    let k2 = match system.derivative(t0 + half, &(y0 + half * k1)) {
+        Ok((dy, _)) => dy,
+        Err(e) => return Err(e),
+    };
+    let k3 = match system.derivative(t0 + half, &(y0 + half * k2)) {
+        Ok((dy, _)) => dy,
+        Err(e) => return Err(e),
+    };
+    let k4 = match system.derivative(t0 + h_s, &(y0 + h_s * k3)) {
+        Ok((dy, _)) => dy,
+        Err(e) => return Err(e),
+    };
+    let mut y1 = y0 + (h_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    system.post_step(&mut y1);
+    Ok(Step {
+        method: Method::Rk4,
+        t0_s: t0,
+        h_s,
+        y0: *y0,
+        dy0: *k1,
+        stage_term: SVector::zeros(),
+        end: Point::at(system, t0 + h_s, y1)?,
+    })
+}
+
+/// One step of any tableau, from its coefficients.
+fn tableau_attempt<S, const N: usize>(
     system: &S,
     method: Method,
     start: &Point<N, S::Aux>,
@@ -294,7 +345,12 @@ where
                 ys += (aij * h_s) * kj;
             }
         }
-        k[s] = system.derivative(start.t_s + tab.c[s] * h_s, &ys)?.0;
+        // A match, not `?`: the system's quantities are dropped where they lie instead of
+        // being copied out through the `Try` machinery (5 % of a flight's time).
+        k[s] = match system.derivative(start.t_s + tab.c[s] * h_s, &ys) {
+            Ok((dy, _)) => dy,
+            Err(e) => return Err(e),
+        };
     }
     let mut sum = tab.b[0] * k[0];
     for (bi, ki) in tab.b.iter().zip(&k).take(explicit_stages).skip(1) {
@@ -317,12 +373,21 @@ where
         }
         err
     });
+    let mut stage_term = SVector::<f64, N>::zeros();
+    if let DenseOutput::Shampine(d) = tab.dense {
+        for (dj, kj) in d.iter().zip(&k) {
+            if *dj != 0.0 {
+                stage_term += (h_s * dj) * kj;
+            }
+        }
+    }
     let step = Step {
         method,
         t0_s: start.t_s,
         h_s,
         y0: start.y,
-        k,
+        dy0: start.dy,
+        stage_term,
         end,
     };
     Ok((step, error))

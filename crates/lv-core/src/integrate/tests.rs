@@ -115,6 +115,25 @@ fn each_method_converges_at_its_order_on_decay_and_kepler() {
 }
 
 #[test]
+fn rk4_written_out_is_its_tableau_bit_for_bit() {
+    let kepler = Kepler {
+        evaluations: Cell::new(0),
+    };
+    let mut p = Point::at(&kepler, 0.3, kepler_start(0.6)).unwrap();
+    for h in [0.01, 0.1, 0.37, 1.0] {
+        let fast = rk4_attempt(&kepler, &p, h).unwrap();
+        let (general, error) = tableau_attempt(&kepler, Method::Rk4, &p, h).unwrap();
+        assert!(error.is_none());
+        assert_eq!(fast.end, general.end, "h = {h}");
+        assert_eq!(
+            fast.interpolate(p.t_s + 0.3 * h),
+            general.interpolate(p.t_s + 0.3 * h)
+        );
+        p = fast.end;
+    }
+}
+
+#[test]
 fn the_error_estimate_is_the_embedded_solutions_true_error() {
     // One step from y = 1: the estimate is y5 − y4, and y5 is an order more accurate, so
     // the estimate tends to y4's true error as the step shrinks (ratio 1 + O(h)).
