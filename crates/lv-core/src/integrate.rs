@@ -287,6 +287,24 @@ where
     }
 }
 
+/// The derivative alone, for a stage. A match, not `?`: the system's quantities are dropped
+/// where they lie instead of being copied out through the `Try` machinery (5 % of a
+/// flight's time).
+#[inline(always)]
+fn rate<S, const N: usize>(
+    system: &S,
+    t_s: f64,
+    y: &SVector<f64, N>,
+) -> Result<SVector<f64, N>, S::Error>
+where
+    S: OdeSystem<N>,
+{
+    match system.derivative(t_s, y) {
+        Ok((dy, _)) => Ok(dy),
+        Err(e) => Err(e),
+    }
+}
+
 /// [`tableau_attempt`] for RK4, written out.
 fn rk4_attempt<S, const N: usize>(
     system: &S,
@@ -298,18 +316,9 @@ where
 {
     let (t0, y0, k1) = (start.t_s, &start.y, &start.dy);
     let half = 0.5 * h_s;
-    let k2 = match system.derivative(t0 + half, &(y0 + half * k1)) {
-        Ok((dy, _)) => dy,
-        Err(e) => return Err(e),
-    };
-    let k3 = match system.derivative(t0 + half, &(y0 + half * k2)) {
-        Ok((dy, _)) => dy,
-        Err(e) => return Err(e),
-    };
-    let k4 = match system.derivative(t0 + h_s, &(y0 + h_s * k3)) {
-        Ok((dy, _)) => dy,
-        Err(e) => return Err(e),
-    };
+    let k2 = rate(system, t0 + half, &(y0 + half * k1))?;
+    let k3 = rate(system, t0 + half, &(y0 + half * k2))?;
+    let k4 = rate(system, t0 + h_s, &(y0 + h_s * k3))?;
     let mut y1 = y0 + (h_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     system.post_step(&mut y1);
     Ok(Step {
@@ -345,12 +354,7 @@ where
                 ys += (aij * h_s) * kj;
             }
         }
-        // A match, not `?`: the system's quantities are dropped where they lie instead of
-        // being copied out through the `Try` machinery (5 % of a flight's time).
-        k[s] = match system.derivative(start.t_s + tab.c[s] * h_s, &ys) {
-            Ok((dy, _)) => dy,
-            Err(e) => return Err(e),
-        };
+        k[s] = rate(system, start.t_s + tab.c[s] * h_s, &ys)?;
     }
     let mut sum = tab.b[0] * k[0];
     for (bi, ki) in tab.b.iter().zip(&k).take(explicit_stages).skip(1) {
