@@ -38,6 +38,16 @@ fn context<'a>(
     )
 }
 
+/// The top stage (stage 4) coasting on its own, gravity turn, no motor burning.
+fn coast_context<'a>(
+    m: &'a Mission,
+    g: &'a Guidance,
+    ignition_s: &'a [f64],
+    dof: Dof,
+) -> PhaseContext<'a> {
+    context(m, g, ignition_s, dof, 3, None, &GuidanceMode::GravityTurn)
+}
+
 fn propagate(ctx: &PhaseContext, x0: StateVector, t_end: f64, h: f64) -> StateVector {
     let n = (t_end / h).round() as usize;
     let mut p = Point::at(ctx, 0.0, x0).unwrap();
@@ -82,15 +92,7 @@ fn val_jacobi_integral_is_conserved_in_a_j2_coast() {
     let m = mission_with(&[("model = \"us1976\"", "model = \"none\"")]);
     let g = Guidance::new(&m);
     let ignition_s = clock_ignition_s(&m);
-    let ctx = context(
-        &m,
-        &g,
-        &ignition_s,
-        Dof::Three,
-        3,
-        None,
-        &GuidanceMode::GravityTurn,
-    );
+    let ctx = coast_context(&m, &g, &ignition_s, Dof::Three);
     let x0 = orbit_state(&m);
     let period = std::f64::consts::TAU
         * (RigidBodyState::unpack(&x0).r_ecef.norm().powi(3) / 3.986_004_418e14).sqrt();
@@ -112,15 +114,7 @@ fn val_rk4_error_falls_sixteenfold_when_the_step_halves() {
     let m = mission_with(&[("model = \"us1976\"", "model = \"none\"")]);
     let g = Guidance::new(&m);
     let ignition_s = clock_ignition_s(&m);
-    let ctx = context(
-        &m,
-        &g,
-        &ignition_s,
-        Dof::Three,
-        3,
-        None,
-        &GuidanceMode::GravityTurn,
-    );
+    let ctx = coast_context(&m, &g, &ignition_s, Dof::Three);
     let x0 = orbit_state(&m);
     let run = |h: f64| RigidBodyState::unpack(&propagate(&ctx, x0, 2000.0, h)).r_ecef;
     let (a, b, c) = (run(40.0), run(20.0), run(10.0));
@@ -140,15 +134,7 @@ fn val_torque_free_body_conserves_angular_momentum_and_energy() {
     ]);
     let g = Guidance::new(&m);
     let ignition_s = clock_ignition_s(&m);
-    let ctx = context(
-        &m,
-        &g,
-        &ignition_s,
-        Dof::Six,
-        3,
-        None,
-        &GuidanceMode::GravityTurn,
-    );
+    let ctx = coast_context(&m, &g, &ignition_s, Dof::Six);
     let mut s = RigidBodyState::unpack(&orbit_state(&m));
     s.w_body_rad_s = Vector3::new(0.3, 0.5, -0.2);
     let x0 = s.pack();

@@ -286,6 +286,8 @@ struct Simulation<'m> {
     steps_above_tolerance: usize,
     /// Next trial step of the adaptive method, s.
     adaptive_h: f64,
+    /// Tolerances and limits of the adaptive method's steps.
+    adaptive_options: StepOptions<STATE_LEN>,
     /// Mass properties of the attached parts other than the active stage.
     fixed_mass: crate::vehicle::MassProperties,
     /// The active stage has not burnt out yet.
@@ -397,6 +399,14 @@ impl<'m> Simulation<'m> {
             aero_outside: 0,
             steps_above_tolerance: 0,
             adaptive_h: mission.integrator.step_s,
+            adaptive_options: StepOptions {
+                relative_tolerance: mission.integrator.relative_tolerance,
+                absolute_tolerance: absolute_tolerance(mission.integrator.relative_tolerance),
+                min_step_s: ADAPTIVE_MIN_STEP_S,
+                max_step_s: ADAPTIVE_MAX_STEP_S,
+                max_attempts: ADAPTIVE_MAX_ATTEMPTS,
+                accept_at_min_step: true,
+            },
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
             ignition_s,
@@ -583,16 +593,13 @@ impl<'m> Simulation<'m> {
             let step = match integ.method {
                 IntegratorMethod::Rk4 => step_fixed(&ctx, Method::Rk4, &current, h)?,
                 IntegratorMethod::Adaptive => {
-                    let options = StepOptions {
-                        relative_tolerance: integ.relative_tolerance,
-                        absolute_tolerance: absolute_tolerance(integ.relative_tolerance),
-                        min_step_s: ADAPTIVE_MIN_STEP_S,
-                        max_step_s: ADAPTIVE_MAX_STEP_S,
-                        max_attempts: ADAPTIVE_MAX_ATTEMPTS,
-                        accept_at_min_step: true,
-                    };
-                    let AdaptiveStep { step, report } =
-                        step_adaptive(&ctx, Method::DormandPrince54, &current, h, &options)?;
+                    let AdaptiveStep { step, report } = step_adaptive(
+                        &ctx,
+                        Method::DormandPrince54,
+                        &current,
+                        h,
+                        &self.adaptive_options,
+                    )?;
                     // A step cut short to land on a boundary keeps the trial step for the
                     // next one; a step the error shortened starts from the proposal.
                     next_adaptive_h = if lands_on.is_some() && report.attempts == 1 {

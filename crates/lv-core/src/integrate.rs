@@ -74,6 +74,15 @@ enum DenseOutput {
     Shampine([f64; MAX_STAGES]),
 }
 
+/// The embedded solution of a pair, as the error estimate uses it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Embedded {
+    /// Its order.
+    order: u32,
+    /// Weights of the error estimate: solution minus embedded solution.
+    error_weights: [f64; MAX_STAGES],
+}
+
 /// A Butcher tableau with what the stepper needs to know of it.
 #[derive(Debug, Clone, PartialEq)]
 struct Tableau {
@@ -85,12 +94,10 @@ struct Tableau {
     /// Solution weights, over `b_divisor` (RK4's 1, 2, 2, 1 over 6 keep its arithmetic).
     b: [f64; MAX_STAGES],
     b_divisor: f64,
-    /// Weights of the error estimate, solution minus embedded solution.
-    e: Option<[f64; MAX_STAGES]>,
+    /// The embedded solution of the error estimate, when there is one.
+    embedded: Option<Embedded>,
     /// Order of the solution.
     order: u32,
-    /// Order of the embedded solution (the error estimate's), when there is one.
-    embedded_order: Option<u32>,
     /// First same as last: the last stage is the derivative at the solution.
     fsal: bool,
     dense: DenseOutput,
@@ -111,9 +118,8 @@ const RK4: Tableau = Tableau {
     ],
     b: [1.0, 2.0, 2.0, 1.0, 0.0, 0.0, 0.0],
     b_divisor: 6.0,
-    e: None,
+    embedded: None,
     order: 4,
-    embedded_order: None,
     fsal: false,
     dense: DenseOutput::Hermite,
 };
@@ -161,18 +167,20 @@ const DORMAND_PRINCE_54: Tableau = Tableau {
     ],
     b: DORMAND_PRINCE_54_B,
     b_divisor: 1.0,
-    // b − b̂, b̂ = (5179/57600, 0, 7571/16695, 393/640, −92097/339200, 187/2100, 1/40).
-    e: Some([
-        71.0 / 57600.0,
-        0.0,
-        -71.0 / 16695.0,
-        71.0 / 1920.0,
-        -17253.0 / 339200.0,
-        22.0 / 525.0,
-        -1.0 / 40.0,
-    ]),
+    embedded: Some(Embedded {
+        order: 4,
+        // b − b̂, b̂ = (5179/57600, 0, 7571/16695, 393/640, −92097/339200, 187/2100, 1/40).
+        error_weights: [
+            71.0 / 57600.0,
+            0.0,
+            -71.0 / 16695.0,
+            71.0 / 1920.0,
+            -17253.0 / 339200.0,
+            22.0 / 525.0,
+            -1.0 / 40.0,
+        ],
+    }),
     order: 5,
-    embedded_order: Some(4),
     fsal: true,
     dense: DenseOutput::Shampine([
         -12715105075.0 / 11282082432.0,
@@ -212,7 +220,7 @@ impl Method {
     /// Order of the error estimate's embedded solution; `None` for a method without one
     /// (which [`step_adaptive`] refuses).
     pub fn embedded_order(self) -> Option<u32> {
-        self.tableau().embedded_order
+        self.tableau().embedded.map(|e| e.order)
     }
 }
 
@@ -332,6 +340,21 @@ where
     })
 }
 
+/// `acc += Σ (scale·wᵢ) kᵢ` over the nonzero weights (a tableau row, its solution or error
+/// weights, the dense-output weights).
+fn add_weighted<const N: usize>(
+    acc: &mut SVector<f64, N>,
+    scale: f64,
+    weights: &[f64],
+    k: &[SVector<f64, N>],
+) {
+    for (w, ki) in weights.iter().zip(k) {
+        if *w != 0.0 {
+            *acc += (scale * w) * ki;
+        }
+    }
+}
+
 /// One step of any tableau, from its coefficients.
 fn tableau_attempt<S, const N: usize>(
     system: &S,
@@ -349,41 +372,25 @@ where
     let explicit_stages = if tab.fsal { tab.stages - 1 } else { tab.stages };
     for s in 1..explicit_stages {
         let mut ys = start.y;
-        for (aij, kj) in tab.a[s].iter().zip(&k).take(s) {
-            if *aij != 0.0 {
-                ys += (aij * h_s) * kj;
-            }
-        }
+        add_weighted(&mut ys, h_s, &tab.a[s][..s], &k);
         k[s] = rate(system, start.t_s + tab.c[s] * h_s, &ys)?;
     }
-    let mut sum = tab.b[0] * k[0];
-    for (bi, ki) in tab.b.iter().zip(&k).take(explicit_stages).skip(1) {
-        if *bi != 0.0 {
-            sum += *bi * ki;
-        }
-    }
+    let mut sum = SVector::<f64, N>::zeros();
+    add_weighted(&mut sum, 1.0, &tab.b[..explicit_stages], &k);
     let mut y1 = start.y + (h_s / tab.b_divisor) * sum;
     system.post_step(&mut y1);
     let end = Point::at(system, start.t_s + h_s, y1)?;
     if tab.fsal {
         k[tab.stages - 1] = end.dy;
     }
-    let error = tab.e.map(|e| {
+    let error = tab.embedded.map(|e| {
         let mut err = SVector::<f64, N>::zeros();
-        for (ei, ki) in e.iter().zip(&k).take(tab.stages) {
-            if *ei != 0.0 {
-                err += (h_s * ei) * ki;
-            }
-        }
+        add_weighted(&mut err, h_s, &e.error_weights[..tab.stages], &k);
         err
     });
     let mut stage_term = SVector::<f64, N>::zeros();
     if let DenseOutput::Shampine(d) = tab.dense {
-        for (dj, kj) in d.iter().zip(&k) {
-            if *dj != 0.0 {
-                stage_term += (h_s * dj) * kj;
-            }
-        }
+        add_weighted(&mut stage_term, h_s, &d, &k);
     }
     let step = Step {
         method,
@@ -543,7 +550,9 @@ where
     let mut h = h_trial_s;
     for attempts in 1..=options.max_attempts {
         let (step, error) = attempt(system, method, start, h).map_err(StepError::System)?;
-        let error = error.expect("a method with an embedded order has error weights");
+        let Some(error) = error else {
+            return Err(StepError::NoErrorEstimate { method });
+        };
         let (norm, component) = error_norm(&error, &step.y0, &step.end.y, options);
         let at_min_step = h <= options.min_step_s;
         if norm <= 1.0 || (at_min_step && options.accept_at_min_step && norm.is_finite()) {
