@@ -22,7 +22,9 @@ use crate::integrate::{
     locate_crossing, step_adaptive, step_fixed, AdaptiveStep, Method, OdeSystem, Point, Step,
     StepError, StepOptions,
 };
-use crate::model::{BodyRateFrame, IgnitionRule, IntegratorMethod, Mission, SteeringLaw};
+use crate::model::{
+    BodyRateFrame, GoalQuantity, IgnitionRule, IntegratorMethod, Mission, SteeringLaw,
+};
 use crate::orbit::OrbitalElements;
 use crate::vehicle::{StageNumber, G0_M_S2};
 
@@ -192,6 +194,35 @@ pub struct Insertion {
     pub gamma_inertial_rad: f64,
     /// Osculating elements.
     pub elements: OrbitalElements,
+}
+
+impl Insertion {
+    /// A goal quantity here, in its unit (the eccentricity as e).
+    pub fn goal_value(&self, q: GoalQuantity) -> f64 {
+        match q {
+            GoalQuantity::AltGeodeticM => self.alt_geodetic_m,
+            GoalQuantity::RadialAltM => self.radial_alt_m,
+            GoalQuantity::MeanAltM => self.elements.mean_altitude_m(),
+            GoalQuantity::VInertialMps => self.v_inertial_mps,
+            GoalQuantity::GammaInertialDeg => self.gamma_inertial_rad.to_degrees(),
+            GoalQuantity::InclinationDeg => self.elements.inclination_rad.to_degrees(),
+            GoalQuantity::Ecc => self.elements.eccentricity,
+            GoalQuantity::PerigeeAltM => self.elements.perigee_altitude_m(),
+            GoalQuantity::ApogeeAltM => self.elements.apogee_altitude_m(),
+        }
+    }
+
+    /// The value a goal on `q` is compared with: [`Insertion::goal_value`], except the
+    /// eccentricity, measured as e·cos ν, its component along the insertion radius. That is
+    /// smooth where e is not (at e = 0), and a goal e₀ > 0 means insertion at the perigee of
+    /// an orbit of eccentricity e₀. With the flight-path angle also a goal (which drives
+    /// e·sin ν), both vanish only at e = 0.
+    pub fn goal_measure(&self, q: GoalQuantity) -> f64 {
+        match q {
+            GoalQuantity::Ecc => self.elements.eccentricity * self.elements.true_anomaly_rad.cos(),
+            _ => self.goal_value(q),
+        }
+    }
 }
 
 /// A flown trajectory.

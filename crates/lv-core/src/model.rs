@@ -10,6 +10,11 @@ use crate::vehicle::numbered;
 use crate::vehicle::Vehicle;
 use serde::Deserialize;
 
+mod targeting;
+pub use targeting::{
+    short_number, FreeSpec, GoalQuantity, GoalRequest, GoalSpec, Targeting, DEFAULT_MAX_FLIGHTS,
+};
+
 /// The frame body rates are measured against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -331,4 +336,6 @@ pub struct Mission {
     pub dispersions: Vec<Dispersion>,
     /// Values marked as estimates in `[estimates]`: key path and reasoning.
     pub estimates: Vec<(String, String)>,
+    /// `[targeting]`, when the file has it.
+    pub targeting: Option<Targeting>,
 }

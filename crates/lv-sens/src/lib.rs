@@ -36,5 +36,5 @@ pub use executor::{
     ExecutorOptions, FlightHook, Hooks, OpenLoop,
 };
 pub use monte_carlo::MonteCarlo;
-pub use problem::{GoalQuantity, Overrides, TargetingProblem};
+pub use problem::{Overrides, TargetingProblem};
 pub use record::{CaseRecord, InsertionRecord};

@@ -1,9 +1,7 @@
 //! `lvs check`: validate a mission and print its vehicle.
 
 use anyhow::Result;
-use lv_core::dynamics::Dof;
 use lv_core::mission::Mission;
-use lv_sens::problem::{Overrides, TargetingProblem};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -25,15 +23,13 @@ fn fairing_stages(m: &Mission) -> usize {
 pub fn run(path: Option<&Path>) -> Result<()> {
     let doc = super::load_document(path)?;
     let m = doc.build()?;
-    // The targeting problem is checked too (bounds, goals), as `lvs target` would.
-    let targeting = match doc.config()?.targeting {
-        Some(_) => Some(TargetingProblem::from_document(
-            &doc,
-            &Overrides::default(),
-            Dof::Six,
-        )?),
-        None => None,
-    };
+    // The file's targeting problem is checked whole (free values within their bounds, at
+    // least one free parameter and one goal), as `lvs target` without --free / --goal would.
+    let targeting = m
+        .targeting
+        .as_ref()
+        .map(|_| doc.targeting_problem(&m, None, None))
+        .transpose()?;
     let source = super::source_label(path);
     let v = &m.vehicle;
     let carried = fairing_stages(&m);

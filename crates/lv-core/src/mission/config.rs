@@ -652,7 +652,8 @@ pub struct TargetingConfig {
     /// Default free parameters: names (`stage4_ignition`) or key paths.
     #[serde(default)]
     pub free: Vec<String>,
-    /// `[targeting.goals]`: insertion quantity (`alt_m`, `ecc`...) → value and tolerance.
+    /// `[targeting.goals]`: insertion quantity (`radial_alt_m`, `ecc`..., named as in
+    /// `sweep.csv`) → value and tolerance.
     #[serde(default)]
     pub goals: BTreeMap<String, GoalConfig>,
     /// `[targeting.bounds]`: free parameter (as written in `free` or `--free`) → bounds.

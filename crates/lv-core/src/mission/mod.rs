@@ -218,6 +218,20 @@ impl MissionDocument {
         build::build(&self.config()?, self)
     }
 
+    /// The targeting problem `lvs target` solves on `mission` (this document built): the
+    /// file's `[targeting]` with `free` and `goals` (`--free`, `--goal`) in place of its
+    /// lists when given. It is complete (at least one free parameter, each starting within
+    /// its bounds, and one goal) and within its flight budget; errors name the key path, or
+    /// the flag for what came from the command line.
+    pub fn targeting_problem(
+        &self,
+        mission: &Mission,
+        free: Option<&[String]>,
+        goals: Option<&[crate::model::GoalRequest]>,
+    ) -> Result<crate::model::Targeting, MissionError> {
+        build::targeting_problem(self, mission, free, goals)
+    }
+
     /// The mission's named sensitivity parameters as `lvs params` lists them: each one's
     /// default range, the field it changes and that field's value here.
     pub fn named_params(&self) -> Result<Vec<NamedParamListing>, MissionError> {
@@ -465,6 +479,123 @@ mod tests {
             .unwrap();
         let m = doc.build().unwrap();
         assert_eq!(m.flight.clock_ignition_s()[3], Some(510.0));
+    }
+
+    #[test]
+    fn targeting_is_built_with_the_file() {
+        let m = Mission::default_mission().unwrap();
+        let t = m.targeting.expect("the nominal has [targeting]");
+        assert_eq!(t.bounds.len(), 6);
+        let free: Vec<String> = t.free.iter().map(|f| f.path.to_string()).collect();
+        assert_eq!(
+            free,
+            [
+                "flight.steering[1].law.pitch_deg[2]",
+                "flight.ignition[2].time_s",
+                "flight.steering[2].law.pitch_offset_deg",
+                "flight.steering_inclination_deg",
+            ]
+        );
+        let ignition = &t.free[1];
+        assert_eq!(ignition.start, 500.5554670277255);
+        assert_eq!(
+            (ignition.lower, ignition.upper, ignition.scale),
+            (480.0, 560.0, 1.0)
+        );
+        // Alphabetical, as the file's table; values from [target] where not given.
+        let goals: Vec<String> = t.goals.iter().map(|g| g.to_string()).collect();
+        assert_eq!(
+            goals,
+            [
+                "ecc = 0 ± 0.0001",
+                "gamma_inertial_deg = 0 ± 0.001",
+                "inclination_deg = 98.3 ± 0.001",
+                "radial_alt_m = 741300 ± 10",
+            ]
+        );
+        assert_eq!(t.max_flights, 40);
+    }
+
+    #[test]
+    fn a_bad_targeting_entry_fails_the_build_with_its_key_path() {
+        for (replace, with, key, reason) in [
+            (
+                "radial_alt_m = { tolerance = 10.0 }",
+                "altitude = { tolerance = 10.0 }",
+                "targeting.goals.altitude",
+                "unknown quantity \"altitude\"",
+            ),
+            (
+                "ecc = { tolerance = 0.0001 }",
+                "ecc = { tolerance = 0.0 }",
+                "targeting.goals.ecc",
+                "tolerance > 0",
+            ),
+            (
+                "lower = 16.0, upper = 40.0, scale = 1.0",
+                "lower = 16.0, upper = 40.0, scale = 0.0",
+                "targeting.bounds.\"flight.pitchover.end_s\".scale",
+                "must be > 0",
+            ),
+            (
+                "\"vehicle.payload.mass_kg\" = {",
+                "\"vehicle.payload.mass_g\" = {",
+                "targeting.bounds.\"vehicle.payload.mass_g\"",
+                "vehicle.payload.mass_g",
+            ),
+            (
+                "    \"flight.steering_inclination_deg\",\n]",
+                "    \"flight.azimuth_deg\",\n]",
+                "targeting.bounds.\"flight.azimuth_deg\"",
+                "has no bounds",
+            ),
+            (
+                "max_flights = 40",
+                "max_flights = 5",
+                "targeting.max_flights",
+                "at least 6",
+            ),
+        ] {
+            let e = build_with(replace, with).unwrap_err();
+            assert_eq!(e.key_path, key, "{with}: {e}");
+            assert!(e.reason.contains(reason), "{with}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_free_value_outside_its_bounds_flies_but_makes_no_targeting_problem() {
+        // A study's case may move a free field past its bounds: the case still builds, and
+        // only the problem made from it (lvs target) refuses to start there.
+        let mut doc = MissionDocument::default_mission().unwrap();
+        doc.set_value(&KeyPath::parse("flight.ignition[2].time_s").unwrap(), 600.0)
+            .unwrap();
+        let m = doc.build().unwrap();
+        let e = doc.targeting_problem(&m, None, None).unwrap_err();
+        assert_eq!(e.key_path, "targeting.bounds.\"flight.ignition[2].time_s\"");
+        assert!(
+            e.reason
+                .contains("starts at 600, outside its bounds [480, 560]"),
+            "{e}"
+        );
+        // The command line's lists replace the file's, and their errors name the flag.
+        let doc = MissionDocument::default_mission().unwrap();
+        let m = doc.build().unwrap();
+        let free = ["stage4_ignition".to_string()];
+        let t = doc.targeting_problem(&m, Some(&free), None).unwrap();
+        assert_eq!(t.free.len(), 1);
+        assert_eq!(t.free[0].name, "stage4_ignition");
+        assert_eq!(t.free[0].path.to_string(), "flight.ignition[2].time_s");
+        assert_eq!(t.goals.len(), 4);
+        let e = doc.targeting_problem(&m, Some(&[]), None).unwrap_err();
+        assert_eq!(e.key_path, "--free");
+        let goal = [crate::model::GoalRequest {
+            quantity: "alt_m".into(),
+            value: Some(1.0),
+            tolerance: None,
+        }];
+        let e = doc.targeting_problem(&m, None, Some(&goal)).unwrap_err();
+        assert_eq!(e.key_path, "--goal");
+        assert!(e.reason.contains("unknown quantity \"alt_m\""), "{e}");
     }
 
     #[test]

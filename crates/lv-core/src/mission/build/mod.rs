@@ -1,14 +1,16 @@
 //! `build()`: every value checked, every model constructed. A [`Mission`] cannot be invalid.
 //! One module per part of the file: [`vehicle`] (`[vehicle]`), [`flight`] (`[flight]`,
-//! `[initial_state]`), [`studies`] (`[sensitivity]`, `[dispersions]`, `[estimates]`); the
-//! rest (launch, environment, target, integrator, dynamics) is here.
+//! `[initial_state]`), [`studies`] (`[sensitivity]`, `[dispersions]`, `[estimates]`),
+//! [`targeting`] (`[targeting]`, and `--free` / `--goal` in its place); the rest (launch, environment, target, integrator, dynamics) is here.
 
 mod flight;
 mod studies;
+mod targeting;
 mod vehicle;
 
 use flight::build_flight;
 use studies::{build_dispersions, build_estimates, build_sensitivity};
+use targeting::build_targeting;
 use vehicle::build_vehicle;
 
 use super::config::*;
@@ -99,6 +101,11 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
     let sensitivity = build_sensitivity(&ck, &c.sensitivity)?;
     let dispersions = build_dispersions(&ck, &c.dispersions, doc)?;
     let estimates = build_estimates(&ck, &c.estimates, doc)?;
+    let targeting = c
+        .targeting
+        .as_ref()
+        .map(|t| build_targeting(&ck, t, &doc.value, target.as_ref()))
+        .transpose()?;
     Ok(Mission {
         name: c.name.clone(),
         launch_site: Geodetic::from_degrees(l.latitude_deg, l.longitude_deg, l.altitude_m),
@@ -115,7 +122,22 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         sensitivity,
         dispersions,
         estimates,
+        targeting,
     })
+}
+
+/// The targeting problem of `mission` (built from `doc`): see
+/// [`MissionDocument::targeting_problem`].
+pub(super) fn targeting_problem(
+    doc: &MissionDocument,
+    mission: &Mission,
+    free: Option<&[String]>,
+    goals: Option<&[GoalRequest]>,
+) -> Result<Targeting, MissionError> {
+    let ck = Checker {
+        source_name: &doc.source_name,
+    };
+    targeting::targeting_problem(&ck, mission, free, goals, &doc.value)
 }
 
 fn build_gravity(ck: &Checker, g: &GravityConfig) -> Result<GravityModel, MissionError> {
