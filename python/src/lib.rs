@@ -27,13 +27,10 @@ fn _lvs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(environment::geodetic_to_ecef, m)?)?;
     m.add_function(wrap_pyfunction!(environment::ecef_to_geodetic, m)?)?;
     m.add_function(wrap_pyfunction!(environment::gravity_ecef, m)?)?;
-    m.add(
-        "INSERTION_COLUMNS",
-        lv_sens::record::INSERTION_COLUMNS.to_vec(),
-    )?;
+    m.add("INSERTION_COLUMNS", lv_sens::record::insertion_columns())?;
     m.add(
         "TRAJECTORY_COLUMNS",
-        lv_sens::flight_output::TRAJECTORY_COLUMNS.to_vec(),
+        lv_sens::flight_output::trajectory_columns(),
     )?;
     Ok(())
 }

@@ -6,12 +6,14 @@ use crate::errors::{lvs_error, mission_error};
 use crate::mission::{parse_dof, Mission};
 use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases, Case, CaseSource};
-use lv_sens::record::{csv_row, mc_columns, mc_row, InsertionRecord, INSERTION_COLUMNS};
-use lv_sens::record::{CaseRecord, SWEEP_COLUMNS};
+use lv_sens::record::{insertion_columns, mc_columns, mc_row, sweep_columns, sweep_row};
+use lv_sens::record::{CaseRecord, InsertionRecord};
+use lv_sens::table::header_line;
 use lv_sens::{run_cases, run_cases_against_nominal, ExecutorOptions, Hooks, MonteCarlo, OpenLoop};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
+use serde::Serialize;
 
 /// The executor's settings: the model of `dof`, `threads` workers (0: one per core).
 fn executor_options(dof: u8, threads: usize) -> PyResult<ExecutorOptions> {
@@ -34,18 +36,21 @@ fn checked_parameter(mission: &Mission, name: &str) -> PyResult<Parameter> {
 /// Runs `source`'s cases `first..` and returns `header` (when given) and one line per case
 /// made by `row` from the record and the nominal's insertion (case 0's, flown here when
 /// `first` > 0).
-fn run_to_text<S: CaseSource>(
+fn run_to_text<S: CaseSource, T: Serialize>(
     py: Python<'_>,
     mission: &Mission,
     source: &S,
     first: usize,
     options: ExecutorOptions,
-    header: Option<String>,
-    row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> String + Send + Sync,
+    header: Option<Vec<String>>,
+    row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> T + Send + Sync,
 ) -> PyResult<String> {
     let doc = &mission.doc;
     py.allow_threads(|| {
-        let mut text = header.map(|h| h + "\n").unwrap_or_default();
+        let mut text = lv_sens::table::writer(Vec::new());
+        if let Some(columns) = header {
+            text.write_record(&columns).map_err(lvs_error)?;
+        }
         let hooks = Hooks::default();
         run_cases_against_nominal(
             doc,
@@ -54,14 +59,11 @@ fn run_to_text<S: CaseSource>(
             options,
             &OpenLoop,
             hooks,
-            |r, nominal| {
-                text.push_str(&row(r, nominal));
-                text.push('\n');
-                Ok(())
-            },
+            |r, nominal| Ok(text.serialize(row(r, nominal))?),
         )
         .map_err(lvs_error)?;
-        Ok(text)
+        let bytes = text.into_inner().map_err(|e| lvs_error(e.into_error()))?;
+        Ok(String::from_utf8(bytes).expect("CSV cells are UTF-8"))
     })
 }
 
@@ -114,8 +116,8 @@ pub fn sweep_csv(
         &cases,
         0,
         options,
-        Some(SWEEP_COLUMNS.to_string()),
-        csv_row,
+        Some(sweep_columns()),
+        sweep_row,
     )
 }
 
@@ -166,7 +168,7 @@ pub fn monte_carlo_csv(
     };
     if end == 0 {
         return Ok(if header {
-            mc_columns(&study.dispersions) + "\n"
+            header_line(&mc_columns(&study.dispersions)) + "\n"
         } else {
             String::new()
         });
@@ -185,7 +187,7 @@ pub fn monte_carlo_csv(
 
 /// Runs one case per row of `changes` (n × len(names): each name's change from nominal,
 /// in its unit, as in a sweep) in parallel, and returns the insertion quantities
-/// (n × 8, in `INSERTION_COLUMNS` order, NaN where a case did not reach insertion) and
+/// (n × 10, in `INSERTION_COLUMNS` order, NaN where a case did not reach insertion) and
 /// each case's status.
 #[pyfunction]
 #[pyo3(signature = (mission, names, changes, dof = 6, threads = 0))]
@@ -225,7 +227,8 @@ pub fn evaluate<'py>(
     let doc = &mission.doc;
     let (values, status) = py
         .allow_threads(|| {
-            let mut values = Array2::<f64>::from_elem((n, INSERTION_COLUMNS.len()), f64::NAN);
+            let columns = insertion_columns().len();
+            let mut values = Array2::<f64>::from_elem((n, columns), f64::NAN);
             let mut status = Vec::with_capacity(n);
             run_cases(doc, &cases, 0, options, Hooks::default(), |r| {
                 if let Some(i) = &r.insertion {

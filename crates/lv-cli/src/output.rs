@@ -3,8 +3,10 @@
 //! themselves (trajectory CSV, summary JSON) are `lv_sens::flight_output`'s, shared with
 //! Python.
 
+pub mod mc_summary;
+
 use anyhow::{Context, Result};
-pub use lv_sens::flight_output::{summary_json, trajectory_line, TRAJECTORY_COLUMNS};
+pub use lv_sens::flight_output::{summary_json, write_trajectory};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -16,6 +18,13 @@ pub fn write_atomically(
 ) -> Result<()> {
     lv_sens::mission_file::write_atomically(path, write)
         .with_context(|| format!("writing {}", path.display()))
+}
+
+/// A results JSON file (`summary.json`, `mc_summary.json`) read back as its type.
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))
 }
 
 /// A finished study file read back by column name: the summaries are computed from the

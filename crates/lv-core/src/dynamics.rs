@@ -26,12 +26,14 @@ pub const STATE_LEN: usize = 15;
 /// The state as the integrator sees it.
 pub type StateVector = SVector<f64, STATE_LEN>;
 
-/// Degrees of freedom of the model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Degrees of freedom of the model; its serde name is [`Dof::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Dof {
     /// Point mass; attitude follows the guidance command exactly.
+    #[serde(rename = "3dof")]
     Three,
     /// Rigid body with attitude dynamics and the autopilot.
+    #[serde(rename = "6dof")]
     Six,
 }
 

@@ -412,8 +412,10 @@ impl ParamError {
 }
 
 /// The distribution of a parameter's change from nominal, in the parameter's unit
-/// (validated: finite, σ > 0, min < max).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// (validated: finite, σ > 0, min < max). Serialized tagged by `distribution`
+/// (`mc_summary.json`); the file's `[dispersions]` are read through their own config type.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "distribution", rename_all = "snake_case")]
 pub enum Distribution {
     /// Normal.
     Normal {

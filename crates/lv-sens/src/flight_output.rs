@@ -1,170 +1,404 @@
 //! A flight's outputs as `lvs run` writes them and the Python package returns them: the
-//! trajectory rows (`trajectory.csv`) and the summary record (`summary.json`).
+//! trajectory rows (`trajectory.csv`, [`TrajectoryLine`]) and the summary record
+//! (`summary.json`, [`FlightSummary`]).
 
-use lv_core::flight::{Flight, TrajectoryRow};
-use lv_core::mission::Mission;
-use lv_core::vehicle::G0_M_S2;
-use serde_json::{json, Value};
-
-/// Header of `trajectory.csv`.
-pub const TRAJECTORY_COLUMNS: &[&str] = &[
-    "t_s",
-    "phase",
-    "stage",
-    "lat_deg",
-    "lon_deg",
-    "alt_geodetic_m",
-    "x_ecef_m",
-    "y_ecef_m",
-    "z_ecef_m",
-    "vx_ecef_mps",
-    "vy_ecef_mps",
-    "vz_ecef_mps",
-    "v_rel_mps",
-    "v_inertial_mps",
-    "gamma_rel_deg",
-    "gamma_inertial_deg",
-    "heading_deg",
-    "mach",
-    "qbar_pa",
-    "alpha_deg",
-    "beta_deg",
-    "thrust_n",
-    "mass_kg",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-    "p_radps",
-    "q_radps",
-    "r_radps",
-    "tvc_pitch_deg",
-    "tvc_yaw_deg",
-    "axial_accel_g",
-];
+use crate::record::{CaseStatus, InsertionRecord};
+use crate::table::{header, Num, Shown};
+use lv_core::dynamics::Dof;
+use lv_core::flight::{Flight, FlightEvent, FlightStatus, TrajectoryRow};
+use lv_core::guidance::GuidancePhase;
+use lv_core::mission::{Mission, Target};
+use lv_core::vehicle::{StageNumber, G0_M_S2};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 /// Number of numeric columns of a trajectory row (all but `t_s`, `phase`, `stage`).
 pub const TRAJECTORY_NUMBERS: usize = 29;
 
-/// The numeric columns of a trajectory row, in [`TRAJECTORY_COLUMNS`] order from `lat_deg`.
-pub fn trajectory_numbers(r: &TrajectoryRow) -> [f64; TRAJECTORY_NUMBERS] {
-    let d = &r.diagnostics;
-    let s = &r.state;
-    [
-        d.geodetic.lat_rad.to_degrees(),
-        d.geodetic.lon_rad.to_degrees(),
-        d.geodetic.alt_m,
-        s.r_ecef.x,
-        s.r_ecef.y,
-        s.r_ecef.z,
-        s.v_ecef.x,
-        s.v_ecef.y,
-        s.v_ecef.z,
-        s.v_ecef.norm(),
-        r.v_inertial_ecef.norm(),
-        r.gamma_rel_rad.to_degrees(),
-        r.gamma_inertial_rad.to_degrees(),
-        r.heading_rad.to_degrees(),
-        d.mach,
-        d.qbar_pa,
-        d.alpha_rad.to_degrees(),
-        d.beta_rad.to_degrees(),
-        d.thrust_n,
-        d.mass.mass_kg,
-        r.euler_ned.roll_rad.to_degrees(),
-        r.euler_ned.pitch_rad.to_degrees(),
-        r.euler_ned.yaw_rad.to_degrees(),
-        s.w_body_rad_s.x,
-        s.w_body_rad_s.y,
-        s.w_body_rad_s.z,
-        d.tvc_rad[0].to_degrees(),
-        d.tvc_rad[1].to_degrees(),
-        d.specific_force_body.x / G0_M_S2,
-    ]
+/// The columns of a trajectory row that are not numbers of the state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+struct TrajectoryHead {
+    t_s: Num,
+    phase: Shown<GuidancePhase>,
+    stage: Shown<StageNumber>,
 }
 
-/// One CSV line; floats in Rust's shortest round-trip form, so they read back exactly.
-pub fn trajectory_line(r: &TrajectoryRow) -> String {
-    let mut line = format!("{},{},{}", r.t_s, r.phase, r.stage);
-    for v in trajectory_numbers(r) {
-        line.push(',');
-        line.push_str(&v.to_string());
-    }
-    line
+/// The numeric columns of a trajectory row: SI and degrees, frames as named.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+struct TrajectoryNumbers {
+    lat_deg: Num,
+    lon_deg: Num,
+    alt_geodetic_m: Num,
+    x_ecef_m: Num,
+    y_ecef_m: Num,
+    z_ecef_m: Num,
+    vx_ecef_mps: Num,
+    vy_ecef_mps: Num,
+    vz_ecef_mps: Num,
+    v_rel_mps: Num,
+    v_inertial_mps: Num,
+    gamma_rel_deg: Num,
+    gamma_inertial_deg: Num,
+    heading_deg: Num,
+    mach: Num,
+    qbar_pa: Num,
+    alpha_deg: Num,
+    beta_deg: Num,
+    thrust_n: Num,
+    mass_kg: Num,
+    roll_deg: Num,
+    pitch_deg: Num,
+    yaw_deg: Num,
+    p_radps: Num,
+    q_radps: Num,
+    r_radps: Num,
+    tvc_pitch_deg: Num,
+    tvc_yaw_deg: Num,
+    axial_accel_g: Num,
 }
 
-/// The summary record (also what the Python API returns as `flight.summary`).
-pub fn summary_json(mission: &Mission, flight: &Flight, dof: lv_core::dynamics::Dof) -> Value {
-    let insertion = flight.insertion.as_ref().map(|i| {
-        let e = &i.elements;
-        json!({
-            "t_s": i.t_s,
-            "alt_geodetic_m": i.alt_geodetic_m,
-            "radial_alt_m": i.radial_alt_m,
-            "v_inertial_mps": i.v_inertial_mps,
-            "gamma_inertial_deg": i.gamma_inertial_rad.to_degrees(),
-            "inclination_deg": e.inclination_rad.to_degrees(),
-            "semi_major_axis_m": e.semi_major_axis_m,
-            "eccentricity": e.eccentricity,
-            "mean_alt_m": e.mean_altitude_m(),
-            "perigee_alt_m": e.perigee_altitude_m(),
-            "apogee_alt_m": e.apogee_altitude_m(),
-            "raan_deg": e.raan_rad.to_degrees(),
-            "arg_perigee_deg": e.arg_perigee_rad.to_degrees(),
-            "true_anomaly_deg": e.true_anomaly_rad.to_degrees(),
-        })
-    });
-    let target = match (&mission.target, &flight.insertion) {
-        (Some(t), Some(i)) => {
-            let e = &i.elements;
-            json!({
-                "mean_alt_m": t.mean_altitude_m,
-                "perigee_alt_m": t.perigee_altitude_m(),
-                "apogee_alt_m": t.apogee_altitude_m(),
-                "velocity_mps": t.velocity_mps,
-                "inclination_deg": t.inclination_rad.to_degrees(),
-                "d_mean_alt_m": e.mean_altitude_m() - t.mean_altitude_m,
-                "d_perigee_alt_m": e.perigee_altitude_m() - t.perigee_altitude_m(),
-                "d_apogee_alt_m": e.apogee_altitude_m() - t.apogee_altitude_m(),
-                "d_v_mps": i.v_inertial_mps - t.velocity_mps,
-                "d_incl_deg": (e.inclination_rad - t.inclination_rad).to_degrees(),
-                "within_limits": within_limits(t, flight),
-            })
+impl TrajectoryNumbers {
+    fn of(r: &TrajectoryRow) -> Self {
+        let d = &r.diagnostics;
+        let s = &r.state;
+        Self {
+            lat_deg: Num(d.geodetic.lat_rad.to_degrees()),
+            lon_deg: Num(d.geodetic.lon_rad.to_degrees()),
+            alt_geodetic_m: Num(d.geodetic.alt_m),
+            x_ecef_m: Num(s.r_ecef.x),
+            y_ecef_m: Num(s.r_ecef.y),
+            z_ecef_m: Num(s.r_ecef.z),
+            vx_ecef_mps: Num(s.v_ecef.x),
+            vy_ecef_mps: Num(s.v_ecef.y),
+            vz_ecef_mps: Num(s.v_ecef.z),
+            v_rel_mps: Num(s.v_ecef.norm()),
+            v_inertial_mps: Num(r.v_inertial_ecef.norm()),
+            gamma_rel_deg: Num(r.gamma_rel_rad.to_degrees()),
+            gamma_inertial_deg: Num(r.gamma_inertial_rad.to_degrees()),
+            heading_deg: Num(r.heading_rad.to_degrees()),
+            mach: Num(d.mach),
+            qbar_pa: Num(d.qbar_pa),
+            alpha_deg: Num(d.alpha_rad.to_degrees()),
+            beta_deg: Num(d.beta_rad.to_degrees()),
+            thrust_n: Num(d.thrust_n),
+            mass_kg: Num(d.mass.mass_kg),
+            roll_deg: Num(r.euler_ned.roll_rad.to_degrees()),
+            pitch_deg: Num(r.euler_ned.pitch_rad.to_degrees()),
+            yaw_deg: Num(r.euler_ned.yaw_rad.to_degrees()),
+            p_radps: Num(s.w_body_rad_s.x),
+            q_radps: Num(s.w_body_rad_s.y),
+            r_radps: Num(s.w_body_rad_s.z),
+            tvc_pitch_deg: Num(d.tvc_rad[0].to_degrees()),
+            tvc_yaw_deg: Num(d.tvc_rad[1].to_degrees()),
+            axial_accel_g: Num(d.specific_force_body.x / G0_M_S2),
         }
-        _ => Value::Null,
-    };
-    let reason = match &flight.status {
-        lv_core::flight::FlightStatus::Diverged { reason } => Value::String(reason.clone()),
-        _ => Value::Null,
-    };
-    json!({
-        "mission": mission.name,
-        "dof": dof.name(),
-        "status": flight.status.name(),
-        "reason": reason,
-        "events": flight.events.iter().map(|e| json!({
-            "name": e.name(), "t_s": e.t_s, "alt_geodetic_m": e.alt_geodetic_m,
-            "v_rel_mps": e.v_rel_mps, "v_inertial_mps": e.v_inertial_mps,
-        })).collect::<Vec<_>>(),
-        "max_qbar_pa": flight.max_qbar.0,
-        "max_qbar_t_s": flight.max_qbar.1,
-        "max_axial_accel_g": flight.max_axial_accel_g.0,
-        "max_axial_accel_t_s": flight.max_axial_accel_g.1,
-        "aero_outside_table_count": flight.aero_outside_table_count,
-        "insertion": insertion,
-        "target": target,
-    })
+    }
+
+    fn values(&self) -> [f64; TRAJECTORY_NUMBERS] {
+        [
+            self.lat_deg.0,
+            self.lon_deg.0,
+            self.alt_geodetic_m.0,
+            self.x_ecef_m.0,
+            self.y_ecef_m.0,
+            self.z_ecef_m.0,
+            self.vx_ecef_mps.0,
+            self.vy_ecef_mps.0,
+            self.vz_ecef_mps.0,
+            self.v_rel_mps.0,
+            self.v_inertial_mps.0,
+            self.gamma_rel_deg.0,
+            self.gamma_inertial_deg.0,
+            self.heading_deg.0,
+            self.mach.0,
+            self.qbar_pa.0,
+            self.alpha_deg.0,
+            self.beta_deg.0,
+            self.thrust_n.0,
+            self.mass_kg.0,
+            self.roll_deg.0,
+            self.pitch_deg.0,
+            self.yaw_deg.0,
+            self.p_radps.0,
+            self.q_radps.0,
+            self.r_radps.0,
+            self.tvc_pitch_deg.0,
+            self.tvc_yaw_deg.0,
+            self.axial_accel_g.0,
+        ]
+    }
+}
+
+/// One `trajectory.csv` row: time, guidance phase, stage, then the numbers of
+/// [`trajectory_numbers`] (Rust's shortest round-trip form, so they read back exactly).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrajectoryLine(TrajectoryHead, TrajectoryNumbers);
+
+impl TrajectoryLine {
+    /// The line of `r`.
+    pub fn of(r: &TrajectoryRow) -> Self {
+        Self(
+            TrajectoryHead {
+                t_s: Num(r.t_s),
+                phase: Shown(r.phase),
+                stage: Shown(r.stage),
+            },
+            TrajectoryNumbers::of(r),
+        )
+    }
+}
+
+/// The numeric columns of a trajectory row, in [`trajectory_columns`] order from `lat_deg`.
+pub fn trajectory_numbers(r: &TrajectoryRow) -> [f64; TRAJECTORY_NUMBERS] {
+    TrajectoryNumbers::of(r).values()
+}
+
+/// Header of `trajectory.csv`: the fields of [`TrajectoryLine`].
+pub fn trajectory_columns() -> Vec<String> {
+    header(&TrajectoryLine(
+        TrajectoryHead {
+            t_s: Num::default(),
+            phase: Shown(GuidancePhase::Vertical),
+            stage: Shown(StageNumber::FIRST),
+        },
+        TrajectoryNumbers::default(),
+    ))
+}
+
+/// Writes `trajectory.csv` of `flight`: the header, then one [`TrajectoryLine`] per row.
+pub fn write_trajectory<W: std::io::Write>(w: W, flight: &Flight) -> csv::Result<()> {
+    let mut out = crate::table::writer(w);
+    out.write_record(trajectory_columns())?;
+    for r in &flight.rows {
+        out.serialize(TrajectoryLine::of(r))?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// One event of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EventSummary {
+    /// The event's name (`stage2_ignition`, …).
+    pub name: String,
+    /// Mission time, s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub t_s: f64,
+    /// Geodetic altitude, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub alt_geodetic_m: f64,
+    /// Earth-relative speed, m/s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub v_rel_mps: f64,
+    /// Inertial speed, m/s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub v_inertial_mps: f64,
+}
+
+impl EventSummary {
+    /// The summary of `e`.
+    pub fn of(e: &FlightEvent) -> Self {
+        Self {
+            name: e.name(),
+            t_s: e.t_s,
+            alt_geodetic_m: e.alt_geodetic_m,
+            v_rel_mps: e.v_rel_mps,
+            v_inertial_mps: e.v_inertial_mps,
+        }
+    }
+}
+
+/// The orbit reached against the target, in `summary.json` (altitudes above the
+/// equatorial radius).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TargetSummary {
+    /// Target mean altitude, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub mean_alt_m: f64,
+    /// Target perigee altitude, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub perigee_alt_m: f64,
+    /// Target apogee altitude, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub apogee_alt_m: f64,
+    /// Target inertial speed at insertion, m/s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub velocity_mps: f64,
+    /// Target inclination, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub inclination_deg: f64,
+    /// Mean altitude reached less the target's, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub d_mean_alt_m: f64,
+    /// Perigee altitude reached less the target's, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub d_perigee_alt_m: f64,
+    /// Apogee altitude reached less the target's, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub d_apogee_alt_m: f64,
+    /// Inertial speed at insertion less the target's, m/s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub d_v_mps: f64,
+    /// Inclination reached less the target's, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub d_incl_deg: f64,
+    /// The orbit within the injection accuracy limits ([`within_limits`]).
+    pub within_limits: bool,
+}
+
+/// `summary.json`: the outcome of one flight (also what the Python API returns as
+/// `flight.summary`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlightSummary {
+    /// Mission name.
+    pub mission: String,
+    /// Model flown.
+    pub dof: Dof,
+    /// How the flight ended.
+    pub status: CaseStatus,
+    /// Why it diverged (`None` otherwise).
+    pub reason: Option<String>,
+    /// The timeline.
+    pub events: Vec<EventSummary>,
+    /// Largest dynamic pressure, Pa.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub max_qbar_pa: f64,
+    /// When, s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub max_qbar_t_s: f64,
+    /// Largest axial acceleration, g0.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub max_axial_accel_g: f64,
+    /// When, s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub max_axial_accel_t_s: f64,
+    /// Derivative evaluations where Mach, α or β lay outside the aero table.
+    pub aero_outside_table_count: usize,
+    /// The insertion, when the last stage burnt out.
+    pub insertion: Option<InsertionRecord>,
+    /// The orbit against the target, when the mission has one and the flight inserted.
+    pub target: Option<TargetSummary>,
+}
+
+impl FlightSummary {
+    /// The summary of `flight`, flown from `mission` with `dof`.
+    pub fn of(mission: &Mission, flight: &Flight, dof: Dof) -> Self {
+        let target = match (&mission.target, &flight.insertion) {
+            (Some(t), Some(i)) => {
+                let e = &i.elements;
+                Some(TargetSummary {
+                    mean_alt_m: t.mean_altitude_m,
+                    perigee_alt_m: t.perigee_altitude_m(),
+                    apogee_alt_m: t.apogee_altitude_m(),
+                    velocity_mps: t.velocity_mps,
+                    inclination_deg: t.inclination_rad.to_degrees(),
+                    d_mean_alt_m: e.mean_altitude_m() - t.mean_altitude_m,
+                    d_perigee_alt_m: e.perigee_altitude_m() - t.perigee_altitude_m(),
+                    d_apogee_alt_m: e.apogee_altitude_m() - t.apogee_altitude_m(),
+                    d_v_mps: i.v_inertial_mps - t.velocity_mps,
+                    d_incl_deg: (e.inclination_rad - t.inclination_rad).to_degrees(),
+                    within_limits: within_limits(t, flight),
+                })
+            }
+            _ => None,
+        };
+        let reason = match &flight.status {
+            FlightStatus::Diverged { reason } => Some(reason.clone()),
+            _ => None,
+        };
+        Self {
+            mission: mission.name.clone(),
+            dof,
+            status: CaseStatus::of(&flight.status),
+            reason,
+            events: flight.events.iter().map(EventSummary::of).collect(),
+            max_qbar_pa: flight.max_qbar.0,
+            max_qbar_t_s: flight.max_qbar.1,
+            max_axial_accel_g: flight.max_axial_accel_g.0,
+            max_axial_accel_t_s: flight.max_axial_accel_g.1,
+            aero_outside_table_count: flight.aero_outside_table_count,
+            insertion: InsertionRecord::from_flight(flight),
+            target,
+        }
+    }
+
+    /// As JSON, its keys in alphabetical order at every level (the order `summary.json`
+    /// is written in).
+    pub fn to_json(&self) -> Value {
+        serde_json::to_value(self).expect("a summary is plain data")
+    }
+}
+
+/// The summary record as JSON ([`FlightSummary::to_json`]).
+pub fn summary_json(mission: &Mission, flight: &Flight, dof: Dof) -> Value {
+    FlightSummary::of(mission, flight, dof).to_json()
 }
 
 /// The verdict on a flight against its target ([`lv_core::mission::Target::within_limits`]):
 /// false unless it reached orbit.
-pub fn within_limits(target: &lv_core::mission::Target, flight: &Flight) -> bool {
+pub fn within_limits(target: &Target, flight: &Flight) -> bool {
     flight.insertion.as_ref().is_some_and(|i| {
         let e = &i.elements;
         target.within_limits(
-            flight.status == lv_core::flight::FlightStatus::Orbit,
+            flight.status == FlightStatus::Orbit,
             e.perigee_altitude_m(),
             e.apogee_altitude_m(),
             e.inclination_rad,
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lv_core::flight::{fly, FlightOptions};
+
+    fn flown() -> (Mission, Flight) {
+        let m = Mission::default_mission().unwrap();
+        let f = fly(&m, FlightOptions { dof: Dof::Three });
+        (m, f)
+    }
+
+    #[test]
+    fn every_trajectory_cell_sits_under_its_column() {
+        let (_, f) = flown();
+        let columns = trajectory_columns();
+        assert_eq!(columns.len(), 3 + TRAJECTORY_NUMBERS);
+        assert_eq!(&columns[..4], ["t_s", "phase", "stage", "lat_deg"]);
+        let r = &f.rows[f.rows.len() / 2];
+        let line = crate::table::row_line(&TrajectoryLine::of(r)).unwrap();
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), columns.len());
+        assert_eq!(cells[0].parse::<f64>().unwrap(), r.t_s);
+        assert_eq!(cells[1], r.phase.to_string());
+        assert_eq!(cells[2], r.stage.to_string());
+        for (cell, v) in cells[3..].iter().zip(trajectory_numbers(r)) {
+            assert_eq!(cell.parse::<f64>().unwrap(), v);
+        }
+        // Named checks against the state itself.
+        let at = |name: &str| cells[columns.iter().position(|c| c == name).unwrap()];
+        assert_eq!(at("x_ecef_m").parse::<f64>().unwrap(), r.state.r_ecef.x);
+        assert_eq!(
+            at("mass_kg").parse::<f64>().unwrap(),
+            r.diagnostics.mass.mass_kg
+        );
+        assert_eq!(at("qbar_pa").parse::<f64>().unwrap(), r.diagnostics.qbar_pa);
+    }
+
+    #[test]
+    fn the_summary_reads_back_as_written_with_a_non_finite_value_as_nan() {
+        let (m, f) = flown();
+        let mut s = FlightSummary::of(&m, &f, Dof::Three);
+        let back: FlightSummary = serde_json::from_value(s.to_json()).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(s.to_json()["dof"], "3dof");
+        assert_eq!(s.to_json()["status"], "orbit");
+        // An escape orbit has no apogee: written as null, read back as NaN.
+        let i = s.insertion.as_mut().unwrap();
+        i.apogee_alt_m = f64::INFINITY;
+        let json = s.to_json();
+        assert!(json["insertion"]["apogee_alt_m"].is_null());
+        let back: FlightSummary = serde_json::from_value(json).unwrap();
+        assert!(back.insertion.unwrap().apogee_alt_m.is_nan());
+    }
 }

@@ -11,7 +11,8 @@
 //!   writes them and Python returns them;
 //! - [`mission_file`]: a mission written where it will fly (table paths relocated);
 //! - [`record`]: one record per case, emitted in case order whatever the thread count, and
-//!   its CSV row;
+//!   its typed CSV row; [`table`]: those rows written with the `csv` crate, the column
+//!   names taken from the row types;
 //! - [`targeting`]: a bounded Levenberg–Marquardt solver on finite differences, and
 //!   [`problem`]: a mission's targeting problem (free fields, bounds, goals on the
 //!   insertion) solved with it, one flight per evaluation (`lvs target`), and
@@ -28,6 +29,7 @@ pub mod monte_carlo;
 pub mod problem;
 pub mod record;
 pub mod retarget;
+pub mod table;
 pub mod targeting;
 
 pub use cases::{oat_cases, Case, CaseSource};

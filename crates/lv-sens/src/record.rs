@@ -1,68 +1,92 @@
-//! One record per case, and the `sweep.csv` and `mc.csv` rows.
+//! One record per case, and the typed rows of `sweep.csv` and `mc.csv`.
 
-use lv_core::flight::{Flight, FlightStatus};
+use crate::table::{header, Num};
+use lv_core::flight::{Flight, FlightStatus, Insertion};
 use lv_core::mission::Target;
 use lv_core::params::Dispersion;
+use serde::{Deserialize, Serialize};
 
-/// The insertion quantities a study compares.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The state at insertion as every output reports it, in output units (m, m/s, deg): the
+/// insertion columns of `sweep.csv` and `mc.csv` ([`InsertionCells`]), the `insertion`
+/// object of `summary.json` (this record serialized, where two names differ: `t_s` and
+/// `eccentricity`) and the arrays of the Python API ([`InsertionRecord::values`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InsertionRecord {
     /// Insertion time, s.
+    #[serde(rename = "t_s")]
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub t_insertion_s: f64,
     /// Geodetic altitude at insertion, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub alt_geodetic_m: f64,
     /// Radius at insertion less the equatorial radius, m (for a circular orbit, its
     /// altitude as launch providers quote it).
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub radial_alt_m: f64,
     /// Inertial speed, m/s.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub v_inertial_mps: f64,
     /// Inertial flight-path angle, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub gamma_inertial_deg: f64,
     /// Inclination, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub inclination_deg: f64,
     /// Mean altitude of the orbit (semi-major axis less the equatorial radius), m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub mean_alt_m: f64,
     /// Perigee altitude above the equatorial radius, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub perigee_alt_m: f64,
     /// Apogee altitude above the equatorial radius, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub apogee_alt_m: f64,
     /// Eccentricity.
+    #[serde(rename = "eccentricity")]
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub ecc: f64,
+    /// Semi-major axis, m.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub semi_major_axis_m: f64,
+    /// Right ascension of the ascending node, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub raan_deg: f64,
+    /// Argument of perigee, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub arg_perigee_deg: f64,
+    /// True anomaly, deg.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub true_anomaly_deg: f64,
 }
 
-/// Names of the [`InsertionRecord`] columns, in CSV order.
-pub const INSERTION_COLUMNS: [&str; 10] = [
-    "t_insertion_s",
-    "alt_geodetic_m",
-    "radial_alt_m",
-    "v_inertial_mps",
-    "gamma_inertial_deg",
-    "inclination_deg",
-    "mean_alt_m",
-    "perigee_alt_m",
-    "apogee_alt_m",
-    "ecc",
-];
-
 impl InsertionRecord {
-    /// From a flight that reached final-stage burnout.
-    pub fn from_flight(f: &Flight) -> Option<Self> {
-        let i = f.insertion.as_ref()?;
-        Some(Self {
+    /// The record of a flight's insertion.
+    pub fn of(i: &Insertion) -> Self {
+        let e = &i.elements;
+        Self {
             t_insertion_s: i.t_s,
             alt_geodetic_m: i.alt_geodetic_m,
             radial_alt_m: i.radial_alt_m,
             v_inertial_mps: i.v_inertial_mps,
             gamma_inertial_deg: i.gamma_inertial_rad.to_degrees(),
-            inclination_deg: i.elements.inclination_rad.to_degrees(),
-            mean_alt_m: i.elements.mean_altitude_m(),
-            perigee_alt_m: i.elements.perigee_altitude_m(),
-            apogee_alt_m: i.elements.apogee_altitude_m(),
-            ecc: i.elements.eccentricity,
-        })
+            inclination_deg: e.inclination_rad.to_degrees(),
+            mean_alt_m: e.mean_altitude_m(),
+            perigee_alt_m: e.perigee_altitude_m(),
+            apogee_alt_m: e.apogee_altitude_m(),
+            ecc: e.eccentricity,
+            semi_major_axis_m: e.semi_major_axis_m,
+            raan_deg: e.raan_rad.to_degrees(),
+            arg_perigee_deg: e.arg_perigee_rad.to_degrees(),
+            true_anomaly_deg: e.true_anomaly_rad.to_degrees(),
+        }
     }
 
-    /// The values in [`INSERTION_COLUMNS`] order.
+    /// From a flight that reached final-stage burnout.
+    pub fn from_flight(f: &Flight) -> Option<Self> {
+        f.insertion.as_ref().map(Self::of)
+    }
+
+    /// The values of the study columns, in [`insertion_columns`] order.
     pub fn values(&self) -> [f64; 10] {
         [
             self.t_insertion_s,
@@ -79,9 +103,55 @@ impl InsertionRecord {
     }
 }
 
+/// The insertion columns of `sweep.csv` and `mc.csv`: [`InsertionRecord::values`] under
+/// their column names, empty for a case without insertion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InsertionCells {
+    t_insertion_s: Num,
+    alt_geodetic_m: Num,
+    radial_alt_m: Num,
+    v_inertial_mps: Num,
+    gamma_inertial_deg: Num,
+    inclination_deg: Num,
+    mean_alt_m: Num,
+    perigee_alt_m: Num,
+    apogee_alt_m: Num,
+    ecc: Num,
+}
+
+impl InsertionCells {
+    /// The cells of `insertion` (all empty for `None`).
+    pub fn of(insertion: Option<&InsertionRecord>) -> Self {
+        let [t_insertion_s, alt_geodetic_m, radial_alt_m, v_inertial_mps, gamma_inertial_deg, inclination_deg, mean_alt_m, perigee_alt_m, apogee_alt_m, ecc] =
+            insertion
+                .map_or([f64::NAN; 10], InsertionRecord::values)
+                .map(Num);
+        Self {
+            t_insertion_s,
+            alt_geodetic_m,
+            radial_alt_m,
+            v_inertial_mps,
+            gamma_inertial_deg,
+            inclination_deg,
+            mean_alt_m,
+            perigee_alt_m,
+            apogee_alt_m,
+            ecc,
+        }
+    }
+}
+
+/// Names of the insertion columns of the studies, in CSV order (that of
+/// [`InsertionRecord::values`]).
+pub fn insertion_columns() -> Vec<String> {
+    header(&InsertionCells::of(None))
+}
+
 /// How a case ended: its flight's status, or `invalid` when it could not be built. The
-/// [`std::fmt::Display`] name is the `status` column of `sweep.csv` and `mc.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// [`std::fmt::Display`] and serde name is the `status` column of `sweep.csv` and `mc.csv`
+/// and the `status` of `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum CaseStatus {
     /// The flight reached orbit.
     Orbit,
@@ -176,9 +246,6 @@ impl CaseRecord {
     }
 }
 
-/// Header of `sweep.csv`.
-pub const SWEEP_COLUMNS: &str = "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,within_limits,reason";
-
 /// Differences of a case from the nominal, and the accuracy check against the target.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deltas {
@@ -217,81 +284,154 @@ pub fn deltas(r: &CaseRecord, nominal: &InsertionRecord) -> Option<Deltas> {
     })
 }
 
-/// A float in Rust's shortest round-trip form; empty when not finite.
-pub fn num(v: f64) -> String {
-    if v.is_finite() {
-        v.to_string()
-    } else {
-        String::new()
-    }
+/// The columns of the deltas from the nominal and the verdict (empty deltas and `false`
+/// for a case without insertion, or without a nominal to compare with).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DeltaCells {
+    d_alt_geodetic_m: Num,
+    d_alt_geodetic_pct: Num,
+    d_v_mps: Num,
+    d_incl_deg: Num,
+    within_limits: bool,
 }
 
-/// The columns shared by both files: insertion record, deltas, `within_limits`, reason.
-fn push_results(row: &mut String, r: &CaseRecord, nominal: Option<&InsertionRecord>) {
-    match &r.insertion {
-        Some(i) => {
-            for v in i.values() {
-                row.push(',');
-                row.push_str(&num(v));
-            }
+impl DeltaCells {
+    /// The cells of `d`.
+    pub fn of(d: Option<Deltas>) -> Self {
+        match d {
+            Some(d) => Self {
+                d_alt_geodetic_m: Num(d.d_alt_geodetic_m),
+                d_alt_geodetic_pct: Num(d.d_alt_geodetic_pct),
+                d_v_mps: Num(d.d_v_mps),
+                d_incl_deg: Num(d.d_incl_deg),
+                within_limits: d.within_limits,
+            },
+            None => Self {
+                d_alt_geodetic_m: Num(f64::NAN),
+                d_alt_geodetic_pct: Num(f64::NAN),
+                d_v_mps: Num(f64::NAN),
+                d_incl_deg: Num(f64::NAN),
+                within_limits: false,
+            },
         }
-        None => row.push_str(&",".repeat(INSERTION_COLUMNS.len())),
     }
-    match nominal.and_then(|n| deltas(r, n)) {
-        Some(d) => row.push_str(&format!(
-            ",{},{},{},{},{}",
-            num(d.d_alt_geodetic_m),
-            num(d.d_alt_geodetic_pct),
-            num(d.d_v_mps),
-            num(d.d_incl_deg),
-            d.within_limits
-        )),
-        None => row.push_str(",,,,,false"),
-    }
-    row.push(',');
-    // Reasons are free text: quote them.
-    row.push_str(&format!("\"{}\"", r.reason.replace('"', "'")));
 }
 
-/// One `sweep.csv` row (empty fields where there is no value).
-pub fn csv_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> String {
-    let mut row = format!(
-        "{},{},{},{},{}",
-        r.index,
-        r.label,
-        num(r.deltas.first().copied().unwrap_or(0.0)),
-        num(r.values.first().copied().unwrap_or(f64::NAN)),
-        r.status
-    );
-    push_results(&mut row, r, nominal);
-    row
+/// The last column of both files: why a case failed (empty when it did not).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReasonCell {
+    reason: String,
+}
+
+/// The columns both files end with: the insertion, the deltas from the nominal, the
+/// verdict and the reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResultCells(InsertionCells, DeltaCells, ReasonCell);
+
+impl ResultCells {
+    /// The cells of `r`, compared with `nominal`.
+    pub fn of(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> Self {
+        Self(
+            InsertionCells::of(r.insertion.as_ref()),
+            DeltaCells::of(nominal.and_then(|n| deltas(r, n))),
+            ReasonCell {
+                reason: r.reason.clone(),
+            },
+        )
+    }
+
+    /// Their column names.
+    pub fn columns() -> Vec<String> {
+        header(&Self(
+            InsertionCells::of(None),
+            DeltaCells::of(None),
+            ReasonCell {
+                reason: String::new(),
+            },
+        ))
+    }
+}
+
+/// The columns of a `sweep.csv` row before its results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct SweepCase {
+    case: usize,
+    param: String,
+    delta: Num,
+    value: Num,
+    status: CaseStatus,
+}
+
+/// One `sweep.csv` row (empty cells where there is no value).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepRow(SweepCase, ResultCells);
+
+/// One `sweep.csv` row of `r`, compared with the nominal's insertion.
+pub fn sweep_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> SweepRow {
+    SweepRow(
+        SweepCase {
+            case: r.index,
+            param: r.label.clone(),
+            delta: Num(r.deltas.first().copied().unwrap_or(0.0)),
+            value: Num(r.values.first().copied().unwrap_or(f64::NAN)),
+            status: r.status,
+        },
+        ResultCells::of(r, nominal),
+    )
+}
+
+/// Header of `sweep.csv`: the fields of [`SweepRow`].
+pub fn sweep_columns() -> Vec<String> {
+    let nominal = CaseRecord {
+        index: 0,
+        label: String::new(),
+        deltas: Vec::new(),
+        values: Vec::new(),
+        status: CaseStatus::Invalid,
+        reason: String::new(),
+        insertion: None,
+        target: None,
+    };
+    header(&sweep_row(&nominal, None))
+}
+
+/// The columns of an `mc.csv` row before its drawn changes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+struct McCase {
+    sample: usize,
+    status: CaseStatus,
+}
+
+/// One `mc.csv` row: the sample, its status, its drawn changes (in the dispersions'
+/// order), then its results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct McRow(McCase, Vec<Num>, ResultCells);
+
+/// One `mc.csv` row of `r` with `n_params` drawn changes (zeros for the nominal, sample 0).
+pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize) -> McRow {
+    McRow(
+        McCase {
+            sample: r.index,
+            status: r.status,
+        },
+        (0..n_params)
+            .map(|j| Num(r.deltas.get(j).copied().unwrap_or(0.0)))
+            .collect(),
+        ResultCells::of(r, nominal),
+    )
 }
 
 /// Header of `mc.csv`: `sample,status`, one column per dispersed parameter, then the
 /// insertion record, the deltas from the nominal, `within_limits` and `reason`.
-pub fn mc_columns(dispersions: &[Dispersion]) -> String {
-    let mut h = String::from("sample,status");
-    for d in dispersions {
-        h.push(',');
-        h.push_str(&d.column_name());
-    }
-    for c in INSERTION_COLUMNS {
-        h.push(',');
-        h.push_str(c);
-    }
-    h.push_str(",d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,within_limits,reason");
-    h
-}
-
-/// One `mc.csv` row with `n_params` drawn changes (zeros for the nominal, sample 0).
-pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize) -> String {
-    let mut row = format!("{},{}", r.index, r.status);
-    for j in 0..n_params {
-        row.push(',');
-        row.push_str(&num(r.deltas.get(j).copied().unwrap_or(0.0)));
-    }
-    push_results(&mut row, r, nominal);
-    row
+pub fn mc_columns(dispersions: &[Dispersion]) -> Vec<String> {
+    header(&McCase {
+        sample: 0,
+        status: CaseStatus::Invalid,
+    })
+    .into_iter()
+    .chain(dispersions.iter().map(Dispersion::column_name))
+    .chain(ResultCells::columns())
+    .collect()
 }
 
 impl AsRef<CaseRecord> for CaseRecord {
@@ -321,6 +461,10 @@ mod tests {
             perigee_alt_m: 741.3e3,
             apogee_alt_m: 741.3e3,
             ecc: 0.0,
+            semi_major_axis_m: 7119.437e3,
+            raan_deg: 0.0,
+            arg_perigee_deg: 0.0,
+            true_anomaly_deg: 0.0,
         };
         let case = |status: CaseStatus, perigee_alt_m: f64| CaseRecord {
             index: 1,
@@ -345,10 +489,99 @@ mod tests {
         assert!(!within(CaseStatus::Orbit, 318e3));
         assert!(!within(CaseStatus::Suborbital, 741.3e3));
         // The row says so too.
-        let row = csv_row(&case(CaseStatus::Suborbital, 741.3e3), Some(&nominal));
+        let case = case(CaseStatus::Suborbital, 741.3e3);
+        let row = crate::table::row_line(&sweep_row(&case, Some(&nominal))).unwrap();
         assert!(
             row.contains(",suborbital,") && row.contains(",false,"),
             "{row}"
         );
+    }
+
+    fn read_cells(line: &str) -> Vec<String> {
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(line.as_bytes());
+        let rec = r.records().next().unwrap().unwrap();
+        rec.iter().map(String::from).collect()
+    }
+
+    #[test]
+    fn the_study_columns_are_the_files_and_the_insertion_cells_follow_values() {
+        assert_eq!(
+            sweep_columns().join(","),
+            "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,\
+             v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,\
+             apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,\
+             within_limits,reason"
+        );
+        // Distinct values: each cell must sit under its own column.
+        let i = InsertionRecord {
+            t_insertion_s: 1.0,
+            alt_geodetic_m: 2.0,
+            radial_alt_m: 3.0,
+            v_inertial_mps: 4.0,
+            gamma_inertial_deg: 5.0,
+            inclination_deg: 6.0,
+            mean_alt_m: 7.0,
+            perigee_alt_m: 8.0,
+            apogee_alt_m: 9.0,
+            ecc: 0.5,
+            semi_major_axis_m: 11.0,
+            raan_deg: 12.0,
+            arg_perigee_deg: 13.0,
+            true_anomaly_deg: 14.0,
+        };
+        let cells = read_cells(&crate::table::row_line(&InsertionCells::of(Some(&i))).unwrap());
+        let expected: Vec<String> = i.values().iter().map(|v| v.to_string()).collect();
+        assert_eq!(cells, expected);
+        let columns = insertion_columns();
+        let json = serde_json::to_value(i).unwrap();
+        for (c, v) in columns.iter().zip(i.values()) {
+            // summary.json names two of them differently.
+            let key = match c.as_str() {
+                "t_insertion_s" => "t_s",
+                "ecc" => "eccentricity",
+                other => other,
+            };
+            assert_eq!(json[key].as_f64(), Some(v), "{c}");
+        }
+        assert_eq!(
+            crate::table::row_line(&InsertionCells::of(None)).unwrap(),
+            ",,,,,,,,,"
+        );
+    }
+
+    #[test]
+    fn a_reason_with_commas_and_quotes_reads_back_as_it_was() {
+        let reason = "x.toml: targeting.bounds.\"flight.azimuth_deg\": needs finite lower < upper, got [1, 0]";
+        let r = CaseRecord {
+            index: 7,
+            label: "flight.azimuth_deg".into(),
+            deltas: vec![1.0],
+            values: vec![f64::NAN],
+            status: CaseStatus::Invalid,
+            reason: reason.into(),
+            insertion: None,
+            target: None,
+        };
+        let line = crate::table::row_line(&sweep_row(&r, None)).unwrap();
+        let cells = read_cells(&line);
+        assert_eq!(cells.len(), sweep_columns().len(), "{line}");
+        assert_eq!(cells[0], "7");
+        assert_eq!(cells[2], "1");
+        assert_eq!(cells[3], "");
+        assert_eq!(cells[4], "invalid");
+        assert_eq!(cells[19], "false");
+        assert_eq!(cells[20], reason);
+    }
+
+    #[test]
+    fn statuses_have_one_name_in_text_and_serde() {
+        use CaseStatus::*;
+        for s in [Orbit, Suborbital, Impact, Ended, Diverged, Invalid] {
+            assert_eq!(serde_json::to_value(s).unwrap(), s.name());
+            let back: CaseStatus = serde_json::from_value(s.name().into()).unwrap();
+            assert_eq!(back, s);
+        }
     }
 }

@@ -6,12 +6,16 @@
 use crate::cases::Case;
 use crate::executor::{case_document, case_record, invalid, CaseRunner};
 use crate::problem::TargetingProblem;
-use crate::record::{csv_row, num, CaseRecord, InsertionRecord, INSERTION_COLUMNS};
+use crate::record::{
+    insertion_columns, sweep_row, CaseRecord, InsertionCells, InsertionRecord, SweepRow,
+};
+use crate::table::{header, Num};
 use crate::targeting::TargetingError;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::MissionDocument;
 use lv_core::params::Parameter;
+use serde::{Serialize, Serializer};
 
 /// How the re-targeting of a case ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +29,13 @@ pub enum RetargetStatus {
     Failed,
     /// The case itself could not be built, so nothing was flown.
     NotRun,
+}
+
+/// Its name, as in the `retarget_status` column.
+impl Serialize for RetargetStatus {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
 }
 
 impl RetargetStatus {
@@ -186,44 +197,77 @@ impl CaseRunner for Retarget<'_> {
     }
 }
 
-/// The columns a re-targeted study adds after `base` (the open-loop header of `sweep.csv`
+/// The first columns a re-targeted row adds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+struct RetargetHead {
+    retarget_status: RetargetStatus,
+    retarget_flights: usize,
+}
+
+/// The last column a re-targeted row adds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct RetargetReason {
+    retarget_reason: String,
+}
+
+/// The cells a re-targeted row adds after its open-loop row: `retarget_status`,
+/// `retarget_flights`, the change of each free parameter from the nominal (in the problem's
+/// order), the re-targeted insertion and `retarget_reason` (empty cells where there is no
+/// value).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RetargetCells(RetargetHead, Vec<Num>, InsertionCells, RetargetReason);
+
+/// The cells of `t`.
+pub fn retarget_cells(t: &Retargeted) -> RetargetCells {
+    RetargetCells(
+        RetargetHead {
+            retarget_status: t.status,
+            retarget_flights: t.flights,
+        },
+        t.changes.iter().copied().map(Num).collect(),
+        InsertionCells::of(t.insertion.as_ref()),
+        RetargetReason {
+            retarget_reason: t.reason.clone(),
+        },
+    )
+}
+
+/// The columns a re-targeted study adds after `base` (the open-loop columns of `sweep.csv`
 /// or `mc.csv`): `retarget_status`, `retarget_flights`, one `change_<key path>` column per
 /// free parameter (its change from the nominal, in the field's unit), the re-targeted
 /// insertion as `retargeted_<column>` and `retarget_reason`.
-pub fn retarget_columns(base: &str, problem: &TargetingProblem) -> String {
-    let mut h = format!("{base},retarget_status,retarget_flights");
-    for f in &problem.free {
-        h.push_str(&format!(",change_{}", f.path));
-    }
-    for c in INSERTION_COLUMNS {
-        h.push_str(&format!(",retargeted_{c}"));
-    }
-    h.push_str(",retarget_reason");
-    h
+pub fn retarget_columns(base: Vec<String>, problem: &TargetingProblem) -> Vec<String> {
+    let head = header(&RetargetHead {
+        retarget_status: RetargetStatus::NotRun,
+        retarget_flights: 0,
+    });
+    let changes = problem.free.iter().map(|f| format!("change_{}", f.path));
+    let insertion = insertion_columns()
+        .into_iter()
+        .map(|c| format!("retargeted_{c}"));
+    let reason = header(&RetargetReason {
+        retarget_reason: String::new(),
+    });
+    base.into_iter()
+        .chain(head)
+        .chain(changes)
+        .chain(insertion)
+        .chain(reason)
+        .collect()
 }
 
-/// The cells a re-targeted row adds after its open-loop row (empty where there is no
-/// value), each with its leading comma.
-pub fn retarget_cells(t: &Retargeted) -> String {
-    let mut row = format!(",{},{}", t.status.name(), t.flights);
-    for c in &t.changes {
-        row.push(',');
-        row.push_str(&num(*c));
-    }
-    match &t.insertion {
-        Some(i) => {
-            for v in i.values() {
-                row.push(',');
-                row.push_str(&num(v));
-            }
-        }
-        None => row.push_str(&",".repeat(INSERTION_COLUMNS.len())),
-    }
-    row.push_str(&format!(",\"{}\"", t.reason.replace('"', "'")));
-    row
-}
+/// A re-targeted study's row: the open-loop row `B` (of `sweep.csv` or `mc.csv`), then the
+/// re-targeting's cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RetargetRow<B>(pub B, pub RetargetCells);
 
 /// One row of a re-targeted `sweep.csv`.
-pub fn retarget_row(r: &RetargetRecord, nominal: Option<&InsertionRecord>) -> String {
-    csv_row(&r.open_loop, nominal) + &retarget_cells(&r.retargeted)
+pub fn retarget_row(
+    r: &RetargetRecord,
+    nominal: Option<&InsertionRecord>,
+) -> RetargetRow<SweepRow> {
+    RetargetRow(
+        sweep_row(&r.open_loop, nominal),
+        retarget_cells(&r.retargeted),
+    )
 }

@@ -4,7 +4,8 @@ use lv_core::dynamics::Dof;
 use lv_core::mission::MissionDocument;
 use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases};
-use lv_sens::record::{csv_row, InsertionRecord};
+use lv_sens::record::{sweep_row, InsertionRecord};
+use lv_sens::table::row_line;
 use lv_sens::{run_cases, CaseRecord, ExecutorOptions, Hooks};
 
 fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<CaseRecord>) {
@@ -26,7 +27,7 @@ fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<C
             if r.index == 0 {
                 nominal = r.insertion;
             }
-            csv.push_str(&csv_row(r, nominal.as_ref()));
+            csv.push_str(&row_line(&sweep_row(r, nominal.as_ref())).unwrap());
             csv.push('\n');
             records.push(r.clone());
             Ok(())

@@ -1,12 +1,15 @@
 //! `lvs plot DIR` (and `--plot` on `run`, `sweep`, `mc`): the figures of what DIR holds;
 //! `lvs report DIR`: one offline HTML page with the run's tables and those figures inline.
 
-use crate::output::write_atomically;
+use crate::output::mc_summary::McSummary;
+use crate::output::{read_json, write_atomically};
 use crate::plot;
 use crate::BadInput;
 use anyhow::{Context, Result};
+use lv_core::dynamics::Dof;
 use lv_core::mission::Target;
-use serde_json::Value;
+use lv_sens::flight_output::FlightSummary;
+use lv_sens::record::InsertionRecord;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -104,112 +107,112 @@ fn table(rows: &[(String, String)]) -> String {
     h + "</table>\n"
 }
 
-/// "mean, perigee / apogee" of a record with `mean_alt_m`, `perigee_alt_m` and
-/// `apogee_alt_m` (an insertion or a target), km.
-fn orbit_altitudes_km(record: &Value) -> String {
-    let km = |key: &str| number(&(record[key].as_f64().map(|v| v / 1e3).into()), 3);
+/// "mean, perigee / apogee" altitudes above the equatorial radius, m → km.
+fn orbit_altitudes_km(mean_alt_m: f64, perigee_alt_m: f64, apogee_alt_m: f64) -> String {
+    let km = |v: f64| number(v / 1e3, 3);
     format!(
         "{}, {} / {}",
-        km("mean_alt_m"),
-        km("perigee_alt_m"),
-        km("apogee_alt_m")
+        km(mean_alt_m),
+        km(perigee_alt_m),
+        km(apogee_alt_m)
     )
 }
 
-/// A number for a table, `-` when missing.
-fn number(v: &Value, digits: usize) -> String {
-    v.as_f64()
-        .map_or("-".to_string(), |x| format!("{x:.digits$}"))
+/// A number for a table, `-` when there is none (not finite).
+fn number(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "-".to_string()
+    }
+}
+
+/// [`number`] of a value that may be missing.
+fn maybe_number(v: Option<f64>, digits: usize) -> String {
+    number(v.unwrap_or(f64::NAN), digits)
 }
 
 fn flight_section(dir: &Path) -> Result<String> {
-    let path = dir.join("summary.json");
-    let s: Value = serde_json::from_str(
-        &std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?,
-    )
-    .with_context(|| format!("reading {}", path.display()))?;
-    let i = &s["insertion"];
-    let t = &s["target"];
+    let s: FlightSummary = read_json(&dir.join("summary.json"))?;
+    let i = s.insertion.as_ref();
+    let at = |f: fn(&InsertionRecord) -> f64, digits: usize| maybe_number(i.map(f), digits);
     let mut rows = vec![
-        (
-            "mission".to_string(),
-            s["mission"].as_str().unwrap_or("").to_string(),
-        ),
-        ("model".into(), s["dof"].as_str().unwrap_or("").to_string()),
-        (
-            "status".into(),
-            s["status"].as_str().unwrap_or("").to_string(),
-        ),
-        ("insertion time (s)".into(), number(&i["t_s"], 2)),
+        ("mission".to_string(), s.mission.clone()),
+        ("model".into(), s.dof.to_string()),
+        ("status".into(), s.status.to_string()),
+        ("insertion time (s)".into(), at(|i| i.t_insertion_s, 2)),
         (
             "geodetic altitude at insertion (km)".into(),
-            number(&(i["alt_geodetic_m"].as_f64().map(|v| v / 1e3).into()), 3),
+            at(|i| i.alt_geodetic_m / 1e3, 3),
         ),
         (
             "inertial velocity (m/s)".into(),
-            number(&i["v_inertial_mps"], 2),
+            at(|i| i.v_inertial_mps, 2),
         ),
         (
             "inertial flight-path angle (deg)".into(),
-            number(&i["gamma_inertial_deg"], 4),
+            at(|i| i.gamma_inertial_deg, 4),
         ),
-        ("eccentricity".into(), number(&i["eccentricity"], 6)),
-        ("inclination (deg)".into(), number(&i["inclination_deg"], 4)),
+        ("eccentricity".into(), at(|i| i.ecc, 6)),
+        ("inclination (deg)".into(), at(|i| i.inclination_deg, 4)),
         (
             "orbit: mean, perigee / apogee altitude above the equatorial radius (km)".into(),
-            orbit_altitudes_km(i),
+            match i {
+                Some(i) => orbit_altitudes_km(i.mean_alt_m, i.perigee_alt_m, i.apogee_alt_m),
+                None => "-, - / -".into(),
+            },
         ),
         (
             "max dynamic pressure (kPa) at (s)".into(),
             format!(
                 "{} at {}",
-                number(&(s["max_qbar_pa"].as_f64().map(|v| v / 1e3).into()), 1),
-                number(&s["max_qbar_t_s"], 1)
+                number(s.max_qbar_pa / 1e3, 1),
+                number(s.max_qbar_t_s, 1)
             ),
         ),
         (
             "max axial acceleration (g0) at (s)".into(),
             format!(
                 "{} at {}",
-                number(&s["max_axial_accel_g"], 2),
-                number(&s["max_axial_accel_t_s"], 1)
+                number(s.max_axial_accel_g, 2),
+                number(s.max_axial_accel_t_s, 1)
             ),
         ),
     ];
-    if !t.is_null() {
+    if let Some(t) = &s.target {
         rows.push((
             "target: mean, perigee / apogee altitude (km)".into(),
-            orbit_altitudes_km(t),
+            orbit_altitudes_km(t.mean_alt_m, t.perigee_alt_m, t.apogee_alt_m),
         ));
         rows.push((
             "miss: perigee, apogee altitude (m), inclination (deg)".into(),
             format!(
                 "{}, {}, {}",
-                number(&t["d_perigee_alt_m"], 1),
-                number(&t["d_apogee_alt_m"], 1),
-                number(&t["d_incl_deg"], 4)
+                number(t.d_perigee_alt_m, 1),
+                number(t.d_apogee_alt_m, 1),
+                number(t.d_incl_deg, 4)
             ),
         ));
         rows.push((
             "within the accuracy limits".into(),
-            t["within_limits"].to_string(),
+            t.within_limits.to_string(),
         ));
     }
     let mut h = String::from("<h2>Flight</h2>\n");
     h += &table(&rows);
     h += "<h3>Events</h3>\n<table>\n<tr><th>t (s)</th><th>event</th><th>altitude (km)</th><th>inertial velocity (m/s)</th></tr>\n";
-    for e in s["events"].as_array().into_iter().flatten() {
+    for e in &s.events {
         h += &format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            number(&e["t_s"], 2),
-            escape(e["name"].as_str().unwrap_or("")),
-            number(&(e["alt_geodetic_m"].as_f64().map(|v| v / 1e3).into()), 2),
-            number(&e["v_inertial_mps"], 1)
+            number(e.t_s, 2),
+            escape(&e.name),
+            number(e.alt_geodetic_m / 1e3, 2),
+            number(e.v_inertial_mps, 1)
         );
     }
     h += "</table>\n";
     let mut stems = vec!["altitude", "velocity", "flight_path_angle", "loads"];
-    if s["dof"] == "6dof" {
+    if s.dof == Dof::Six {
         stems.push("attitude");
     }
     stems.push("ground_track");
@@ -244,21 +247,18 @@ fn sweep_section(dir: &Path) -> Result<String> {
 fn mc_section(dir: &Path) -> Result<String> {
     let mut h = String::from("<h2>Monte Carlo</h2>\n");
     let path = dir.join("mc_summary.json");
-    if let Ok(text) = std::fs::read_to_string(&path) {
-        let s: Value =
-            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
+    if path.is_file() {
+        let s: McSummary = read_json(&path)?;
         h += "<table>\n<tr><th>quantity</th><th>mean</th><th>std</th><th>p01</th><th>p99</th></tr>\n";
-        if let Some(q) = s["insertion"].as_object() {
-            for (name, v) in q {
-                h += &format!(
-                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                    escape(name),
-                    number(&v["mean"], 4),
-                    number(&v["std"], 4),
-                    number(&v["p01"], 4),
-                    number(&v["p99"], 4)
-                );
-            }
+        for (name, v) in &s.insertion {
+            h += &format!(
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                escape(name),
+                maybe_number(v.mean, 4),
+                maybe_number(v.std, 4),
+                maybe_number(v.p01, 4),
+                maybe_number(v.p99, 4)
+            );
         }
         h += "</table>\n";
     }

@@ -1,6 +1,6 @@
 //! `lvs run`: fly a mission and write `trajectory.csv` and `summary.json`.
 
-use crate::output::{summary_json, trajectory_line, write_atomically, TRAJECTORY_COLUMNS};
+use crate::output::{summary_json, write_atomically, write_trajectory};
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
@@ -54,11 +54,7 @@ pub fn run(
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
     write_atomically(&out_dir.join("trajectory.csv"), |w| {
-        writeln!(w, "{}", TRAJECTORY_COLUMNS.join(","))?;
-        for r in &flight.rows {
-            writeln!(w, "{}", trajectory_line(r))?;
-        }
-        Ok(())
+        Ok(write_trajectory(w, &flight)?)
     })?;
     let summary = summary_json(&mission, &flight, dof);
     write_atomically(&out_dir.join("summary.json"), |w| {

@@ -6,7 +6,7 @@
 //! version, mission document, cases, model), so that `--resume` never appends the rows of
 //! one study to the file of another.
 
-use crate::output::{trajectory_line, write_atomically, TRAJECTORY_COLUMNS};
+use crate::output::{write_atomically, write_trajectory};
 use crate::BadInput;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -19,8 +19,9 @@ use lv_sens::{
     run_cases_against_nominal, Case, CaseRunner, CaseSource, ExecutorOptions, FlightHook, Hooks,
     OpenLoop,
 };
+use serde::Serialize;
 use std::fs::OpenOptions;
-use std::io::{self, IsTerminal, Write};
+use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
 
 /// The flags `lvs sweep` and `lvs mc` share.
@@ -110,14 +111,14 @@ impl StudyFlags {
         doc: &'a MissionDocument,
         options: ExecutorOptions,
         file_name: &'a str,
-        header: String,
+        columns: &[String],
         description: String,
     ) -> Study<'a> {
         Study {
             doc,
             out_dir: &self.out,
             file_name,
-            header,
+            header: lv_sens::table::header_line(columns),
             description,
             resume: self.resume,
             options,
@@ -158,21 +159,21 @@ pub struct StudyOutcome {
 
 impl Study<'_> {
     /// Runs every case not yet in the output and completes the file.
-    pub fn execute<S: CaseSource>(
+    pub fn execute<S: CaseSource, T: Serialize>(
         &self,
         source: &S,
-        row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> String,
+        row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> T,
     ) -> Result<StudyOutcome> {
         self.execute_with(source, &OpenLoop, row)
     }
 
     /// [`Study::execute`] with each case run by `runner` (re-targeted cases, say); `row`
     /// gets the case's record and the nominal's open-loop insertion.
-    pub fn execute_with<S: CaseSource, R: CaseRunner>(
+    pub fn execute_with<S: CaseSource, R: CaseRunner, T: Serialize>(
         &self,
         source: &S,
         runner: &R,
-        row: impl Fn(&R::Record, Option<&InsertionRecord>) -> String,
+        row: impl Fn(&R::Record, Option<&InsertionRecord>) -> T,
     ) -> Result<StudyOutcome> {
         std::fs::create_dir_all(self.out_dir)
             .map_err(|e| BadInput(format!("--out {}: {e}", self.out_dir.display())))?;
@@ -207,22 +208,18 @@ impl Study<'_> {
                 0
             }
         };
-        let mut file = io::BufWriter::new(
+        let mut file = lv_sens::table::writer(io::BufWriter::new(
             OpenOptions::new()
                 .append(true)
                 .open(&partial)
                 .with_context(|| format!("opening {}", partial.display()))?,
-        );
+        ));
         let progress = progress_bar(total as u64, done as u64);
         let tick = || progress.inc(1);
         let write_trajectory = |case: &Case, flight: &lv_core::flight::Flight| -> io::Result<()> {
             let dir = self.keep_trajectories.expect("hook set only with a folder");
             write_atomically(&dir.join(format!("case_{:06}.csv", case.index)), |w| {
-                writeln!(w, "{}", TRAJECTORY_COLUMNS.join(","))?;
-                for r in &flight.rows {
-                    writeln!(w, "{}", trajectory_line(r))?;
-                }
-                Ok(())
+                Ok(write_trajectory(w, flight)?)
             })
             .map_err(|e| io::Error::other(format!("{e:#}")))
         };
@@ -241,13 +238,17 @@ impl Study<'_> {
             runner,
             hooks,
             |r, nominal| {
-                writeln!(file, "{}", row(r, nominal))?;
+                file.serialize(row(r, nominal))?;
                 file.flush()
             },
         )
         .with_context(|| format!("writing {}", partial.display()))?;
         progress.finish_and_clear();
-        let file = file.into_inner().map_err(|e| e.into_error())?;
+        let file = file
+            .into_inner()
+            .map_err(|e| e.into_error())?
+            .into_inner()
+            .map_err(|e| e.into_error())?;
         file.sync_all()?;
         std::fs::rename(&partial, &path)
             .with_context(|| format!("renaming {} to {}", partial.display(), path.display()))?;

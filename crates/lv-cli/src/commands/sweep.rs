@@ -8,7 +8,7 @@ use anyhow::Result;
 use lv_core::params::{NamedParam, Parameter};
 use lv_sens::cases::{linspace, oat_cases};
 use lv_sens::problem::TargetingProblem;
-use lv_sens::record::{csv_row, SWEEP_COLUMNS};
+use lv_sens::record::{sweep_columns, sweep_row};
 use lv_sens::retarget::{retarget_columns, retarget_row, Retarget};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -106,10 +106,10 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 &doc,
                 options,
                 "sweep.csv",
-                SWEEP_COLUMNS.to_string(),
+                &sweep_columns(),
                 format!("sweep {cases:?}"),
             )
-            .execute(&cases, csv_row)?,
+            .execute(&cases, sweep_row)?,
         Some(problem) => {
             writeln!(out, "each case re-targeted after its open-loop flight;")?;
             print_problem(&mut out, &problem)?;
@@ -119,7 +119,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 &doc,
                 options,
                 "sweep.csv",
-                retarget_columns(SWEEP_COLUMNS, &problem),
+                &retarget_columns(sweep_columns(), &problem),
                 format!("sweep {cases:?} retarget {problem:?}"),
             );
             let outcome =

@@ -14,7 +14,9 @@ use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions, TrajectoryRow};
 use lv_core::mission::{FileSource, Mission};
+use lv_sens::table::Num;
 use plotters::prelude::*;
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::Path;
@@ -522,8 +524,41 @@ fn plot_quantity(
     Ok(svg)
 }
 
-/// Header of `nesc_comparison.csv`.
-const COLUMNS: &str = "case,quantity,tool,samples,max_abs_diff,at_t_s,tolerance,relative_tolerance,worst_ratio,within,tool_vs_other_tools,lvs_vs_other_tools";
+/// One row of `nesc_comparison.csv`: a quantity of a case against one tool.
+#[derive(Serialize)]
+struct ComparisonRow {
+    case: &'static str,
+    quantity: &'static str,
+    tool: &'static str,
+    samples: usize,
+    max_abs_diff: Num,
+    at_t_s: Num,
+    tolerance: Num,
+    relative_tolerance: Num,
+    worst_ratio: Num,
+    within: bool,
+    tool_vs_other_tools: Num,
+    lvs_vs_other_tools: Num,
+}
+
+impl ComparisonRow {
+    fn of(c: &Comparison) -> Self {
+        Self {
+            case: c.case,
+            quantity: c.quantity.name(),
+            tool: c.tool,
+            samples: c.samples,
+            max_abs_diff: Num(c.max_diff),
+            at_t_s: Num(c.at_t_s),
+            tolerance: Num(c.tolerance),
+            relative_tolerance: Num(c.relative_tolerance),
+            worst_ratio: Num(c.worst_ratio),
+            within: c.worst_ratio <= 1.0,
+            tool_vs_other_tools: Num(c.tool_vs_others),
+            lvs_vs_other_tools: Num(c.lvs_vs_others),
+        }
+    }
+}
 
 pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
     if suite != "nesc" {
@@ -540,26 +575,13 @@ pub fn run(suite: &str, out_dir: &Path) -> Result<()> {
     }
     let path = out_dir.join("nesc_comparison.csv");
     write_atomically(&path, |w| {
-        writeln!(w, "{COLUMNS}")?;
+        let mut out = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(w);
         for c in &all {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
-                c.case,
-                c.quantity.name(),
-                c.tool,
-                c.samples,
-                c.max_diff,
-                c.at_t_s,
-                c.tolerance,
-                c.relative_tolerance,
-                c.worst_ratio,
-                c.worst_ratio <= 1.0,
-                c.tool_vs_others,
-                c.lvs_vs_others
-            )?;
+            out.serialize(ComparisonRow::of(c))?;
         }
-        Ok(())
+        out.flush()
     })?;
     let mut out = io::stdout().lock();
     writeln!(

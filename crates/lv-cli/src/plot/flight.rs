@@ -4,8 +4,10 @@
 //! ground track. Each stage is its own series; the events are grey vertical lines.
 
 use super::{add_legend, colour, draw_legend, draw_markers, padded_range, text, Drawn, Figure};
-use crate::output::StudyTable;
-use anyhow::{Context, Result};
+use crate::output::{read_json, StudyTable};
+use anyhow::Result;
+use lv_core::dynamics::Dof;
+use lv_sens::flight_output::FlightSummary;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -64,26 +66,18 @@ impl FlightData {
             .iter()
             .map(|v| v.unwrap_or(0.0) as i64)
             .collect();
-        let path = dir.join("summary.json");
-        let summary: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(&path)
-                .with_context(|| format!("reading {}", path.display()))?,
-        )
-        .with_context(|| format!("reading {}", path.display()))?;
-        let events = summary["events"]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|e| Some((e["name"].as_str()?.to_string(), e["t_s"].as_f64()?)))
-                    .collect()
-            })
-            .unwrap_or_default();
+        let summary: FlightSummary = read_json(&dir.join("summary.json"))?;
+        let events = summary
+            .events
+            .into_iter()
+            .map(|e| (e.name, e.t_s))
+            .collect();
         Ok(Self {
             t_s,
             stage,
             columns,
             events,
-            six_dof: summary["dof"] == "6dof",
+            six_dof: summary.dof == Dof::Six,
         })
     }
 

@@ -1,0 +1,179 @@
+//! Writing CSV tables: typed rows serialized with the `csv` crate, which quotes a cell only
+//! when it must (a comma, a quote or a line break in it) and escapes quotes by doubling
+//! them, so free text such as a failure's reason reads back exactly. Numbers are written in
+//! Rust's shortest round-trip form through [`Num`]; the column names are the row types'
+//! field names ([`header`]), so that no column list is kept beside a row by hand.
+
+use serde::{Serialize, Serializer};
+use std::io;
+
+/// A number cell: Rust's shortest round-trip form (`1`, `0.1`, `1e-7`: read back, the same
+/// `f64`), or an empty cell when the value is not finite (no value: a case without
+/// insertion, say). The `csv` crate's own `f64` cells would read back the same but are
+/// written in another form (`1.0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+/// No value: an empty cell.
+impl Default for Num {
+    fn default() -> Self {
+        Self(f64::NAN)
+    }
+}
+
+impl Serialize for Num {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.0.is_finite() {
+            s.collect_str(&self.0)
+        } else {
+            s.serialize_none()
+        }
+    }
+}
+
+/// A text cell written as its [`std::fmt::Display`] form (a guidance phase, a stage
+/// number).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown<T>(pub T);
+
+impl<T: std::fmt::Display> Serialize for Shown<T> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(&self.0)
+    }
+}
+
+/// Reads a JSON number that may have been written as `null`: serde_json writes a
+/// non-finite `f64` (an escape orbit's apogee, say) as `null`, which reads back as NaN.
+pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// A CSV writer for rows whose header is written separately (with [`header`] or
+/// [`write_header`]): `\n` line ends, cells quoted only when necessary.
+pub fn writer<W: io::Write>(w: W) -> csv::Writer<W> {
+    csv::WriterBuilder::new()
+        .has_headers(false)
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(w)
+}
+
+/// The column names of a row type: the field names of `sample`, a struct or a tuple of
+/// structs with a scalar in each field, in order.
+///
+/// # Panics
+/// When `sample` is of a type whose fields are not all scalars, which is a programming
+/// error caught by every test that writes such a row.
+pub fn header<T: Serialize>(sample: &T) -> Vec<String> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(true)
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    w.serialize(sample)
+        .expect("a row type of structs with scalar fields");
+    let bytes = w.into_inner().expect("writing to memory");
+    let text = String::from_utf8(bytes).expect("field names are UTF-8");
+    let line = text.lines().next().unwrap_or_default();
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line.as_bytes());
+    reader
+        .records()
+        .next()
+        .and_then(Result::ok)
+        .map(|r| r.iter().map(String::from).collect())
+        .unwrap_or_default()
+}
+
+/// Writes a header line of `columns`, quoted where a name needs it.
+pub fn write_header<W: io::Write>(w: &mut csv::Writer<W>, columns: &[String]) -> csv::Result<()> {
+    w.write_record(columns)
+}
+
+/// The header line of `columns` as text, without its line end (a study's fingerprint and
+/// its `--resume` check compare it).
+pub fn header_line(columns: &[String]) -> String {
+    let mut w = writer(Vec::new());
+    w.write_record(columns).expect("writing to memory");
+    let bytes = w.into_inner().expect("writing to memory");
+    String::from_utf8(bytes)
+        .expect("column names are UTF-8")
+        .trim_end_matches('\n')
+        .to_string()
+}
+
+/// One row as text, without its line end.
+pub fn row_line<T: Serialize>(row: &T) -> csv::Result<String> {
+    let mut w = writer(Vec::new());
+    w.serialize(row)?;
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    Ok(String::from_utf8(bytes)
+        .expect("cells are UTF-8")
+        .trim_end_matches('\n')
+        .to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize)]
+    struct Row<'a> {
+        case: usize,
+        value: Num,
+        reason: &'a str,
+    }
+
+    #[test]
+    fn numbers_keep_their_shortest_form_and_text_is_quoted_only_when_needed() {
+        let line = |value: f64, reason: &str| {
+            row_line(&Row {
+                case: 3,
+                value: Num(value),
+                reason,
+            })
+            .unwrap()
+        };
+        assert_eq!(line(1.0, ""), "3,1,");
+        assert_eq!(line(0.1 + 0.2, "x"), "3,0.30000000000000004,x");
+        assert_eq!(line(f64::NAN, "a, b"), "3,,\"a, b\"");
+        assert_eq!(
+            line(-1e-7, "key \"x\": bad"),
+            "3,-0.0000001,\"key \"\"x\"\": bad\""
+        );
+        // What is written reads back as it was.
+        let text = line(-1e-7, "key \"x\", bad");
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_bytes());
+        let rec = r.records().next().unwrap().unwrap();
+        assert_eq!(rec[1].parse::<f64>().unwrap(), -1e-7);
+        assert_eq!(&rec[2], "key \"x\", bad");
+    }
+
+    #[test]
+    fn a_header_is_the_field_names_of_the_row_types() {
+        #[derive(Serialize)]
+        struct Tail {
+            within_limits: bool,
+        }
+        let sample = (
+            Row {
+                case: 0,
+                value: Num(f64::NAN),
+                reason: "",
+            },
+            Tail {
+                within_limits: false,
+            },
+        );
+        assert_eq!(
+            header(&sample),
+            ["case", "value", "reason", "within_limits"]
+        );
+        assert_eq!(
+            header_line(&["a".into(), "b,c".into()]),
+            "a,\"b,c\"".to_string()
+        );
+    }
+}
