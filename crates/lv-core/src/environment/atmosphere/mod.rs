@@ -2,6 +2,11 @@
 //! the Mach number and dynamic pressure helpers of the paper's Eqs. 7 and 9.
 
 mod us1976;
+mod us1976_constants;
+// Its integration runs in build.rs and again in a test; at run time only the temperature
+// profile and the constants are used.
+#[cfg_attr(not(test), allow(dead_code))]
+mod us1976_diffusion;
 mod us1976_upper;
 
 pub use us1976::{geopotential_altitude_m, MIN_ALTITUDE_M, UPPER_MODEL_TOP_M};

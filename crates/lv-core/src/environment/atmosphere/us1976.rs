@@ -6,22 +6,11 @@ use super::us1976_upper;
 use super::AtmosphereState;
 use crate::error::EnvironmentError;
 
-/// Standard gravity g0, m/s² (the standard's Table 2).
-pub(super) const G0_M_S2: f64 = 9.806_65;
-/// Gas constant R* of the 1976 standard, J/(kmol·K) (not exactly k·N_A; the standard says so).
-pub(super) const R_STAR: f64 = 8_314.32;
-/// Sea-level mean molecular weight M0, kg/kmol.
-pub(super) const M0_KG_KMOL: f64 = 28.9644;
-/// Effective Earth radius r0 for geopotential, m.
-pub(super) const R0_M: f64 = 6_356_766.0;
-/// Ratio of specific heats γ of air.
-pub(super) const GAMMA: f64 = 1.40;
+pub use super::us1976_constants::UPPER_MODEL_TOP_M;
+use super::us1976_constants::{G0_M_S2, GAMMA, M0_KG_KMOL, R0_M, R_STAR};
 
 /// Lowest altitude of the standard, m.
 pub const MIN_ALTITUDE_M: f64 = -5_000.0;
-/// Geometric altitude where the standard's tables end, m; above it an exponential
-/// continuation with the 1000 km scale heights is used.
-pub const UPPER_MODEL_TOP_M: f64 = 1_000_000.0;
 /// Geometric altitude (86 km) where the mixed lower atmosphere hands over to the
 /// diffusive upper atmosphere, m.
 const Z7_M: f64 = 86_000.0;
