@@ -1,0 +1,68 @@
+//! Criterion benches of one derivative evaluation and its parts (issue 17's per-evaluation
+//! budget: 3DOF ≤ 80 ns, 6DOF ≤ 250 ns), at a state of the nominal Minotaur-I flight during
+//! the stage-1 burn (t = 40 s: thrust, drag, TVC and autopilot all active).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use lv_core::dynamics::{clock_ignition_s, derivative, Dof, PhaseContext};
+use lv_core::flight::{fly, FlightOptions};
+use lv_core::guidance::{Guidance, GuidanceMode};
+use lv_core::mission::Mission;
+use lv_core::vehicle::MassProperties;
+
+fn dynamics(c: &mut Criterion) {
+    let m = Mission::default_mission().unwrap();
+    let flight = fly(&m, FlightOptions { dof: Dof::Six });
+    let row = flight
+        .rows
+        .iter()
+        .find(|r| r.t_s >= 40.0)
+        .expect("the nominal flies past 40 s");
+    let (t_s, x) = (row.t_s, row.state.pack());
+    let guidance = Guidance::new(&m);
+    let mode = GuidanceMode::GravityTurn;
+    let ignition_s = clock_ignition_s(&m);
+    let mut g = c.benchmark_group("derivative");
+    for dof in [Dof::Three, Dof::Six] {
+        let ctx = PhaseContext::new(
+            &m,
+            &guidance,
+            &mode,
+            dof,
+            0,
+            Some(0),
+            true,
+            false,
+            &ignition_s,
+        );
+        derivative(&ctx, t_s, &x).unwrap();
+        g.bench_function(format!("stage1_burn_{dof}"), |b| {
+            b.iter(|| derivative(black_box(&ctx), black_box(t_s), black_box(&x)).unwrap())
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("parts");
+    let stage = &m.vehicle.stages[0];
+    let propellant_kg = stage.propulsion.solid().unwrap().propellant_mass_kg * 0.5;
+    g.bench_function("stage1_mass_properties", |b| {
+        b.iter(|| stage.mass_properties(black_box(propellant_kg)))
+    });
+    let parts: Vec<MassProperties> = m
+        .vehicle
+        .stages
+        .iter()
+        .map(|s| s.mass_properties(0.0))
+        .collect();
+    g.bench_function("combine_4_stages", |b| {
+        b.iter(|| MassProperties::combine(black_box(&parts)))
+    });
+    let aero = stage.aero.as_ref().expect("stage 1 has aero");
+    let (mach, alpha, beta) = (row.diagnostics.mach, 0.03, -0.01);
+    g.bench_function("stage1_aero_lookup", |b| {
+        b.iter(|| aero.lookup(black_box(mach), black_box(alpha), black_box(beta)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, dynamics);
+criterion_main!(benches);

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# This working tree against another revision, on the same work and the same machine:
+#   bash scripts/bench_vs.sh REV [RUNS] [BENCH ...]
+# REV is built in a git worktree (target/bench-vs/<rev>, with its own target folder). Then:
+# 1. whole-process runs, alternating (A B A B ...), RUNS pairs (default 21): `lvs run` of the
+#    nominal Minotaur-I in 6DOF and 3DOF, and of every mission in missions/bench/ that both
+#    revisions read, in 3DOF;
+# 2. the criterion benches named (default: environment flight sweep), each run on REV and
+#    then on this tree, twice, alternating.
+# It prints, per item, each side's median and the median of the pairwise ratios REV / this
+# (above 1: this tree is faster). Timing noise on a shared machine is large: read the
+# ratios, not single runs, and never put these numbers in a test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+rev=${1:?usage: bash scripts/bench_vs.sh REV [RUNS] [BENCH ...]}
+runs=${2:-21}
+shift $(($# < 2 ? $# : 2))
+benches=("$@")
+[ ${#benches[@]} -gt 0 ] || benches=(environment flight sweep)
+
+short=$(git rev-parse --short "$rev")
+wt="$root/target/bench-vs/$short"
+if [ ! -d "$wt" ]; then
+    git worktree add --detach "$wt" "$rev" >/dev/null
+fi
+target_here=${CARGO_TARGET_DIR:-$root/target}
+echo "building $short (in $wt) and this tree (release)" >&2
+(cd "$wt" && CARGO_TARGET_DIR="$wt/target" cargo build --quiet --release -p lv-cli)
+cargo build --quiet --release -p lv-cli
+lvs_rev="$wt/target/release/lvs"
+lvs_here="$target_here/release/lvs"
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# Whole-process cases: a name and the arguments after `lvs`.
+cases=("nominal_6dof|run --dof 6" "nominal_3dof|run --dof 3")
+for m in missions/bench/*.toml; do
+    [ -e "$m" ] || continue
+    if "$lvs_rev" check "$root/$m" >/dev/null 2>&1; then
+        cases+=("$(basename "$m" .toml)_3dof|run $root/$m --dof 3")
+    else
+        echo "skipping $m: $short cannot read it" >&2
+    fi
+done
+
+python3 - "$lvs_rev" "$lvs_here" "$runs" "$work" "$short" "${cases[@]}" <<'EOF'
+import statistics, subprocess, sys, time
+lvs_rev, lvs_here, runs, work, short = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5]
+def wall(binary, args, out):
+    t0 = time.perf_counter()
+    subprocess.run([binary, *args, "--out", out], check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+print(f"whole process, {runs} alternating pairs ({short} vs this tree)")
+print(f"{'case':<28} {short + ' ms':>12} {'this ms':>10} {'ratio':>8}")
+for case in sys.argv[6:]:
+    name, args = case.split("|", 1)
+    args = args.split()
+    a, b = [], []
+    for i in range(runs + 1):
+        ta = wall(lvs_rev, args, f"{work}/a")
+        tb = wall(lvs_here, args, f"{work}/b")
+        if i > 0:  # the first pair warms the file cache
+            a.append(ta)
+            b.append(tb)
+    ratio = statistics.median(x / y for x, y in zip(a, b))
+    print(f"{name:<28} {1e3 * statistics.median(a):>12.2f} {1e3 * statistics.median(b):>10.2f} {ratio:>8.2f}")
+EOF
+
+# Criterion: each side saves its own baseline; medians read from estimates.json.
+for bench in "${benches[@]}"; do
+    for pass in 1 2; do
+        (cd "$wt" && CARGO_TARGET_DIR="$wt/target" cargo bench --quiet --bench "$bench" -- \
+            --save-baseline "vs$pass" >/dev/null 2>&1) || echo "$short has no bench $bench" >&2
+        cargo bench --quiet --bench "$bench" -- --save-baseline "vs$pass" >/dev/null 2>&1
+    done
+done
+python3 - "$wt/target/criterion" "$target_here/criterion" "$short" "${benches[@]}" <<'EOF'
+import json, pathlib, statistics, sys
+rev_dir, here_dir, short = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), sys.argv[3]
+def medians(root):
+    out = {}
+    for f in root.glob("**/vs[12]/estimates.json"):
+        name = str(f.parent.parent.relative_to(root))
+        out.setdefault(name, []).append(json.loads(f.read_text())["median"]["point_estimate"])
+    return out
+a, b = medians(rev_dir), medians(here_dir)
+print(f"\ncriterion medians, 2 passes each ({short} vs this tree)")
+print(f"{'bench':<44} {short:>12} {'this':>12} {'ratio':>8}")
+def shown(ns):
+    return f"{ns / 1e6:.3f} ms" if ns >= 1e5 else f"{ns:.1f} ns"
+for name in sorted(set(a) & set(b)):
+    ra, rb = statistics.median(a[name]), statistics.median(b[name])
+    print(f"{name:<44} {shown(ra):>12} {shown(rb):>12} {ra / rb:>8.2f}")
+for name in sorted(set(b) - set(a)):
+    print(f"{name:<44} {'-':>12} {shown(statistics.median(b[name])):>12}")
+EOF
