@@ -4,7 +4,6 @@
 use super::study::{RetargetFlags, StudyFlags};
 use crate::output::mc_summary::{McSummary, Statistics, DELTA_COLUMNS};
 use crate::output::write_atomically;
-use crate::output::StudyTable;
 use crate::BadInput;
 use anyhow::Result;
 use lv_sens::record::{insertion_columns, mc_columns, mc_row};
@@ -71,8 +70,13 @@ pub fn run(
                 })?
         }
     };
-    let table = StudyTable::read(&outcome.path)?;
-    let summary = McSummary::of(&table, &study, &mission.name, flags.dof, problem.as_ref())?;
+    let summary = McSummary::of(
+        &outcome.path,
+        &study,
+        &mission.name,
+        flags.dof,
+        problem.as_ref(),
+    )?;
     let summary_path = flags.out.join("mc_summary.json");
     write_atomically(&summary_path, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary.to_json())?;

@@ -296,10 +296,8 @@ impl Study<'_> {
             .into());
         }
         if !partial.exists() {
-            // Complete: count its rows.
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            return Ok(Some(text.lines().count().saturating_sub(1)));
+            // Complete: count its rows (streamed: a million-row file is not held).
+            return Ok(Some(count_lines(path)?.saturating_sub(1)));
         }
         let bytes =
             std::fs::read(partial).with_context(|| format!("reading {}", partial.display()))?;
@@ -356,4 +354,22 @@ fn progress_bar(total: u64, done: u64) -> ProgressBar {
     );
     bar.reset_eta();
     bar
+}
+
+/// The number of lines of `path` (a last line without its line end counted too).
+fn count_lines(path: &Path) -> Result<usize> {
+    use std::io::Read;
+    let context = || format!("reading {}", path.display());
+    let mut file = std::fs::File::open(path).with_context(context)?;
+    let mut buffer = vec![0_u8; 1 << 16];
+    let (mut lines, mut last) = (0_usize, b'\n');
+    loop {
+        let n = file.read(&mut buffer).with_context(context)?;
+        if n == 0 {
+            break;
+        }
+        lines += buffer[..n].iter().filter(|&&b| b == b'\n').count();
+        last = buffer[n - 1];
+    }
+    Ok(lines + usize::from(last != b'\n'))
 }

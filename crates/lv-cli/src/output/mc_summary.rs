@@ -1,16 +1,25 @@
 //! `mc_summary.json`: the statistics of a Monte Carlo, computed from its finished `mc.csv`
 //! (so that a resumed run reports the same as one run whole), written by `lvs mc` and read
 //! back by `lvs report`.
+//!
+//! The file is streamed twice and never held: the first pass counts and sums each column,
+//! the second sums the squared deviations from the mean and keeps, per column, only the
+//! smallest and largest values the 1st and 99th percentiles need (a hundredth of the samples
+//! each, in bounded heaps). So the statistics are exact (the same bits as sorting every
+//! value), in the same order of additions as a sum over the column, and a million-sample
+//! summary needs tens of megabytes, not the file.
 
-use super::StudyTable;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
 use lv_core::params::Distribution;
 use lv_sens::problem::TargetingProblem;
 use lv_sens::record::insertion_columns;
 use lv_sens::MonteCarlo;
 use serde::{Deserialize, Serialize};
+use std::cmp::Reverse;
 use std::collections::BTreeMap;
+use std::collections::BinaryHeap;
+use std::path::Path;
 
 /// The deltas from the nominal the summary gives statistics of, after the insertion
 /// columns.
@@ -44,36 +53,239 @@ pub struct Statistics {
 }
 
 impl Statistics {
-    /// The statistics of `values`.
+    /// The statistics of `values`, through the same two passes as a file's column.
+    #[cfg(test)]
     pub fn of(values: &[f64]) -> Self {
-        if values.is_empty() {
-            return Self::default();
+        let mut c = ColumnPasses::new(0, Rows::Samples);
+        for &v in values {
+            c.first(v);
         }
-        let n = values.len();
-        let mean = values.iter().sum::<f64>() / n as f64;
+        c.start_second();
+        for &v in values {
+            c.second(v);
+        }
+        c.finish()
+    }
+}
+
+/// An `f64` ordered by `total_cmp`, for the heaps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Total(f64);
+
+impl Eq for Total {}
+
+impl PartialOrd for Total {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Total {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// The rows a column's statistics are over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rows {
+    /// The samples (row 0, the nominal, left out).
+    Samples,
+    /// The samples whose re-targeting met every goal.
+    SamplesMet,
+}
+
+/// The index of the order statistics a percentile interpolates between, and the fraction:
+/// the p-quantile of n sorted values is v[lo] + frac (v[hi] − v[lo]).
+fn quantile_position(p: f64, n: usize) -> (usize, usize, f64) {
+    let x = p * (n - 1) as f64;
+    let (lo, frac) = (x.floor() as usize, x - x.floor());
+    (lo, (lo + 1).min(n - 1), frac)
+}
+
+/// One column's statistics over two passes: count and sum, then squared deviations and the
+/// two tails.
+#[derive(Debug, Clone)]
+struct ColumnPasses {
+    index: usize,
+    rows: Rows,
+    count: usize,
+    sum: f64,
+    mean: f64,
+    squares: f64,
+    /// The smallest values, largest on top, at most `keep_low`.
+    low: BinaryHeap<Total>,
+    keep_low: usize,
+    /// The largest values, smallest on top, at most `keep_high`.
+    high: BinaryHeap<Reverse<Total>>,
+    keep_high: usize,
+}
+
+impl ColumnPasses {
+    fn new(index: usize, rows: Rows) -> Self {
+        Self {
+            index,
+            rows,
+            count: 0,
+            // -0.0 is the identity of +, as in `Iterator::sum`.
+            sum: -0.0,
+            mean: 0.0,
+            squares: -0.0,
+            low: BinaryHeap::new(),
+            keep_low: 0,
+            high: BinaryHeap::new(),
+            keep_high: 0,
+        }
+    }
+
+    fn first(&mut self, v: f64) {
+        self.count += 1;
+        self.sum += v;
+    }
+
+    fn start_second(&mut self) {
+        let n = self.count;
+        if n == 0 {
+            return;
+        }
+        self.mean = self.sum / n as f64;
+        let (_, hi01, _) = quantile_position(0.01, n);
+        let (lo99, _, _) = quantile_position(0.99, n);
+        self.keep_low = hi01 + 1;
+        self.keep_high = n - lo99;
+    }
+
+    fn second(&mut self, v: f64) {
+        self.squares += (v - self.mean).powi(2);
+        if self.low.len() < self.keep_low {
+            self.low.push(Total(v));
+        } else if self.low.peek().is_some_and(|top| Total(v) < *top) {
+            self.low.pop();
+            self.low.push(Total(v));
+        }
+        if self.high.len() < self.keep_high {
+            self.high.push(Reverse(Total(v)));
+        } else if self.high.peek().is_some_and(|top| Total(v) > top.0) {
+            self.high.pop();
+            self.high.push(Reverse(Total(v)));
+        }
+    }
+
+    fn finish(self) -> Statistics {
+        let n = self.count;
+        if n == 0 {
+            return Statistics::default();
+        }
         let std = if n > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+            (self.squares / (n - 1) as f64).sqrt()
         } else {
             0.0
         };
-        let mut sorted = values.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let percentile = |p: f64| {
-            let x = p * (n - 1) as f64;
-            let (lo, frac) = (x.floor() as usize, x - x.floor());
-            let hi = (lo + 1).min(n - 1);
-            sorted[lo] + frac * (sorted[hi] - sorted[lo])
-        };
-        Self {
+        // Ascending: low[i] is order statistic i; high[j] is order statistic lo99 + j.
+        let low: Vec<f64> = self
+            .low
+            .into_sorted_vec()
+            .into_iter()
+            .map(|t| t.0)
+            .collect();
+        let high: Vec<f64> = self
+            .high
+            .into_sorted_vec()
+            .into_iter()
+            .rev()
+            .map(|t| t.0 .0)
+            .collect();
+        let (lo01, hi01, f01) = quantile_position(0.01, n);
+        let (lo99, hi99, f99) = quantile_position(0.99, n);
+        let (a, b) = (high[0], high[hi99 - lo99]);
+        Statistics {
             count: n,
-            mean: Some(mean),
+            mean: Some(self.mean),
             std: Some(std),
-            min: Some(sorted[0]),
-            p01: Some(percentile(0.01)),
-            p99: Some(percentile(0.99)),
-            max: Some(sorted[n - 1]),
+            min: Some(low[0]),
+            p01: Some(low[lo01] + f01 * (low[hi01] - low[lo01])),
+            p99: Some(a + f99 * (b - a)),
+            max: Some(high[high.len() - 1]),
         }
     }
+}
+
+/// The columns of one summary, read from `mc.csv` in two passes.
+struct SummaryPasses {
+    columns: Vec<(String, ColumnPasses)>,
+}
+
+impl SummaryPasses {
+    /// Streams `path` twice into the statistics of `columns` (name and rows).
+    fn run(
+        path: &Path,
+        columns: &[(String, Rows)],
+        met_column: Option<usize>,
+        mut each_row: impl FnMut(usize, &csv::StringRecord),
+    ) -> Result<Vec<(String, Statistics)>> {
+        let context = || format!("reading {}", path.display());
+        let headers = read_headers(path)?;
+        let mut passes = SummaryPasses {
+            columns: columns
+                .iter()
+                .map(|(name, rows)| {
+                    let index = headers
+                        .iter()
+                        .position(|h| h == name)
+                        .with_context(|| format!("{}: no column {name}", path.display()))?;
+                    Ok((name.clone(), ColumnPasses::new(index, *rows)))
+                })
+                .collect::<Result<_>>()?,
+        };
+        for pass in [1, 2] {
+            let mut reader = csv::Reader::from_path(path).with_context(context)?;
+            let mut record = csv::StringRecord::new();
+            let mut row = 0_usize;
+            while reader.read_record(&mut record).with_context(context)? {
+                if pass == 1 {
+                    each_row(row, &record);
+                }
+                let met = met_column.is_some_and(|i| record.get(i) == Some("met"));
+                for (_, c) in &mut passes.columns {
+                    let take = match c.rows {
+                        Rows::Samples => row > 0,
+                        Rows::SamplesMet => row > 0 && met,
+                    };
+                    let value = record.get(c.index).and_then(|v| v.parse::<f64>().ok());
+                    if let (true, Some(v)) = (take, value) {
+                        if pass == 1 {
+                            c.first(v);
+                        } else {
+                            c.second(v);
+                        }
+                    }
+                }
+                row += 1;
+            }
+            if pass == 1 {
+                for (_, c) in &mut passes.columns {
+                    c.start_second();
+                }
+            }
+        }
+        Ok(passes
+            .columns
+            .into_iter()
+            .map(|(name, c)| (name, c.finish()))
+            .collect())
+    }
+}
+
+/// The header of a CSV file.
+fn read_headers(path: &Path) -> Result<Vec<String>> {
+    let context = || format!("reading {}", path.display());
+    let mut reader = csv::Reader::from_path(path).with_context(context)?;
+    Ok(reader
+        .headers()
+        .with_context(context)?
+        .iter()
+        .map(str::to_string)
+        .collect())
 }
 
 /// One dispersed parameter.
@@ -136,15 +348,6 @@ pub struct McSummary {
     pub retarget: Option<RetargetSummary>,
 }
 
-/// Samples per value of a text column, row 0 (the nominal) left out.
-fn counts(values: &[&str]) -> BTreeMap<String, usize> {
-    let mut counts = BTreeMap::new();
-    for s in values.iter().skip(1) {
-        *counts.entry(s.to_string()).or_default() += 1;
-    }
-    counts
-}
-
 /// `n` of `samples` as a fraction (0 without samples).
 fn fraction(n: usize, samples: usize) -> f64 {
     if samples == 0 {
@@ -154,42 +357,104 @@ fn fraction(n: usize, samples: usize) -> f64 {
     }
 }
 
+/// The column of `name` in `headers`.
+fn column_of(headers: &[String], name: &str, path: &Path) -> Result<usize> {
+    headers
+        .iter()
+        .position(|h| h == name)
+        .with_context(|| format!("{}: no column {name}", path.display()))
+}
+
 impl McSummary {
-    /// The summary of the finished `mc.csv` in `t`, of `study` flown from `mission` with
-    /// `dof`, re-targeted with `problem` when given.
+    /// The summary of the finished `mc.csv` at `path`, of `study` flown from `mission`
+    /// with `dof`, re-targeted with `problem` when given.
     pub fn of(
-        t: &StudyTable,
+        path: &Path,
         study: &MonteCarlo,
         mission: &str,
         dof: Dof,
         problem: Option<&TargetingProblem>,
     ) -> Result<Self> {
-        let status = t.texts("status")?;
-        let samples = status.len().saturating_sub(1);
-        let column = |name: &str| -> Result<Statistics> {
-            let values: Vec<f64> = t.numbers(name)?.into_iter().skip(1).flatten().collect();
-            Ok(Statistics::of(&values))
+        let headers = read_headers(path)?;
+        let status_at = column_of(&headers, "status", path)?;
+        let within_at = column_of(&headers, "within_limits", path)?;
+        let insertion_columns = insertion_columns();
+        let nominal_at: Vec<usize> = insertion_columns
+            .iter()
+            .map(|c| column_of(&headers, c, path))
+            .collect::<Result<_>>()?;
+        let mut columns: Vec<(String, Rows)> = insertion_columns
+            .iter()
+            .map(String::as_str)
+            .chain(DELTA_COLUMNS)
+            .chain(study.dispersions.iter().map(|_| ""))
+            .map(|c| (c.to_string(), Rows::Samples))
+            .collect();
+        // The drawn columns, by name.
+        let drawn_names: Vec<String> = study.dispersions.iter().map(|d| d.column_name()).collect();
+        let first_drawn = columns.len() - drawn_names.len();
+        for (slot, name) in columns[first_drawn..].iter_mut().zip(&drawn_names) {
+            slot.0 = name.clone();
+        }
+        let retarget = problem
+            .map(|p| RetargetColumns::of(p, &headers, path))
+            .transpose()?;
+        if let Some(r) = &retarget {
+            columns.extend(r.columns.iter().map(|c| (c.clone(), Rows::SamplesMet)));
+        }
+        let mut status_counts = BTreeMap::new();
+        let mut retarget_counts = BTreeMap::new();
+        let mut rows = 0_usize;
+        let mut within = 0_usize;
+        let mut met = 0_usize;
+        let mut nominal: BTreeMap<String, Option<f64>> = insertion_columns
+            .iter()
+            .map(|c| (c.clone(), None))
+            .collect();
+        let stats = SummaryPasses::run(
+            path,
+            &columns,
+            retarget.as_ref().map(|r| r.status_at),
+            |row, record| {
+                rows += 1;
+                let cell = |i: usize| record.get(i).unwrap_or_default();
+                if row == 0 {
+                    for (c, &i) in insertion_columns.iter().zip(&nominal_at) {
+                        nominal.insert(c.clone(), cell(i).parse::<f64>().ok());
+                    }
+                    return;
+                }
+                *status_counts
+                    .entry(cell(status_at).to_string())
+                    .or_default() += 1;
+                within += usize::from(cell(within_at) == "true");
+                if let Some(r) = &retarget {
+                    let s = cell(r.status_at);
+                    met += usize::from(s == "met");
+                    *retarget_counts.entry(s.to_string()).or_default() += 1;
+                }
+            },
+        )?;
+        let samples = rows.saturating_sub(1);
+        let mut stats = stats.into_iter();
+        let mut take =
+            |n: usize| -> BTreeMap<String, Statistics> { stats.by_ref().take(n).collect() };
+        let insertion = take(insertion_columns.len() + DELTA_COLUMNS.len());
+        let drawn = take(drawn_names.len());
+        let retarget = match (problem, retarget) {
+            (Some(p), Some(r)) => {
+                let mut flights = take(1);
+                Some(RetargetSummary {
+                    free: p.free.iter().map(|f| f.path.to_string()).collect(),
+                    status_counts: retarget_counts,
+                    fraction_met: fraction(met, samples),
+                    flights: flights.remove("retarget_flights").unwrap_or_default(),
+                    changes_over_met: take(r.changes),
+                    insertion_over_met: take(insertion_columns.len()),
+                })
+            }
+            _ => None,
         };
-        let columns = insertion_columns();
-        let mut insertion = BTreeMap::new();
-        for name in columns.iter().map(String::as_str).chain(DELTA_COLUMNS) {
-            insertion.insert(name.to_string(), column(name)?);
-        }
-        let mut drawn = BTreeMap::new();
-        for d in &study.dispersions {
-            drawn.insert(d.column_name(), column(&d.column_name())?);
-        }
-        let status_counts = counts(&status);
-        let within = t
-            .flags("within_limits")?
-            .into_iter()
-            .skip(1)
-            .filter(|w| *w)
-            .count();
-        let mut nominal = BTreeMap::new();
-        for c in &columns {
-            nominal.insert(c.clone(), t.numbers(c)?.first().copied().flatten());
-        }
         Ok(Self {
             mission: mission.to_string(),
             dof,
@@ -210,7 +475,7 @@ impl McSummary {
             fraction_within_limits: fraction(within, samples),
             insertion,
             drawn,
-            retarget: problem.map(|p| RetargetSummary::of(t, p)).transpose()?,
+            retarget,
         })
     }
 
@@ -221,42 +486,33 @@ impl McSummary {
     }
 }
 
-impl RetargetSummary {
-    /// The re-targeting columns of `t` (status counts, the fraction met, and the
-    /// statistics of each free parameter's change and of the re-targeted insertion over
-    /// the samples met).
-    fn of(t: &StudyTable, p: &TargetingProblem) -> Result<Self> {
-        let status = t.texts("retarget_status")?;
-        let met: Vec<bool> = status.iter().map(|s| *s == "met").collect();
-        let over_met = |name: &str| -> Result<Statistics> {
-            let values: Vec<f64> = t
-                .numbers(name)?
-                .into_iter()
-                .zip(&met)
-                .skip(1)
-                .filter(|(_, m)| **m)
-                .filter_map(|(v, _)| v)
-                .collect();
-            Ok(Statistics::of(&values))
-        };
-        let samples = status.len().saturating_sub(1);
-        let mut changes_over_met = BTreeMap::new();
-        for f in &p.free {
-            let column = format!("change_{}", f.path);
-            changes_over_met.insert(column.clone(), over_met(&column)?);
-        }
-        let mut insertion_over_met = BTreeMap::new();
-        for c in insertion_columns() {
-            let column = format!("retargeted_{c}");
-            insertion_over_met.insert(column.clone(), over_met(&column)?);
-        }
+/// The re-targeting columns of `mc.csv`: `retarget_status` and the columns whose
+/// statistics over the samples met are given, in summary order (`retarget_flights`, the
+/// changes, the re-targeted insertion).
+struct RetargetColumns {
+    status_at: usize,
+    columns: Vec<String>,
+    changes: usize,
+}
+
+impl RetargetColumns {
+    fn of(p: &TargetingProblem, headers: &[String], path: &Path) -> Result<Self> {
+        let changes: Vec<String> = p
+            .free
+            .iter()
+            .map(|f| format!("change_{}", f.path))
+            .collect();
+        let mut columns = vec!["retarget_flights".to_string()];
+        columns.extend(changes.iter().cloned());
+        columns.extend(
+            insertion_columns()
+                .iter()
+                .map(|c| format!("retargeted_{c}")),
+        );
         Ok(Self {
-            free: p.free.iter().map(|f| f.path.to_string()).collect(),
-            status_counts: counts(&status),
-            fraction_met: fraction(met.iter().skip(1).filter(|m| **m).count(), samples),
-            flights: over_met("retarget_flights")?,
-            changes_over_met,
-            insertion_over_met,
+            status_at: column_of(headers, "retarget_status", path)?,
+            columns,
+            changes: changes.len(),
         })
     }
 }
@@ -282,5 +538,50 @@ mod tests {
         assert_eq!(none, serde_json::json!({ "count": 0 }));
         let back: Statistics = serde_json::from_value(none).unwrap();
         assert_eq!(back, Statistics::default());
+    }
+
+    /// The statistics as they were computed before streaming: every value sorted.
+    fn sorted_reference(values: &[f64]) -> Statistics {
+        let n = values.len();
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let std = if n > 1 {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let percentile = |p: f64| {
+            let (lo, hi, frac) = quantile_position(p, n);
+            sorted[lo] + frac * (sorted[hi] - sorted[lo])
+        };
+        Statistics {
+            count: n,
+            mean: Some(mean),
+            std: Some(std),
+            min: Some(sorted[0]),
+            p01: Some(percentile(0.01)),
+            p99: Some(percentile(0.99)),
+            max: Some(sorted[n - 1]),
+        }
+    }
+
+    #[test]
+    fn streamed_statistics_are_the_sorted_ones_bit_for_bit() {
+        // A deterministic scramble with ties and negative values.
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut values = Vec::new();
+        for n in [1_usize, 2, 3, 99, 100, 101, 250, 4_321] {
+            values.clear();
+            for _ in 0..n {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                values.push(((x % 2_000) as f64 - 1_000.0) * 0.37);
+            }
+            let streamed = Statistics::of(&values);
+            let reference = sorted_reference(&values);
+            assert_eq!(format!("{streamed:?}"), format!("{reference:?}"), "n = {n}");
+        }
     }
 }
