@@ -96,7 +96,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
     .is_some();
     let thrust_n = match ignition(bottom) {
         Some(t0) if !burnt_out => {
-            let p_pa = m.atmosphere.state_at(d.geodetic.alt_m).unwrap().pressure_pa;
+            let p_pa = m.atmosphere.state_at(d.alt_geodetic_m).unwrap().pressure_pa;
             stage.propulsion.thrust_n(t - t0, p_pa)
         }
         _ => 0.0,

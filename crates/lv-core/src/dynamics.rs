@@ -12,8 +12,8 @@ use crate::control::{attitude_error_body, effector_command};
 use crate::environment::{dynamic_pressure_pa, mach_number};
 use crate::error::FlightError;
 use crate::frames::{
-    angle_of_attack_rad, dcm_from_quat, ecef_to_geodetic_and_ned, sideslip_rad, Geodetic, Matrix3,
-    Quaternion, Vector3,
+    altitude_and_ned, angle_of_attack_rad, dcm_from_quat, sideslip_rad, Matrix3, Quaternion,
+    Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::OdeSystem;
@@ -223,8 +223,9 @@ pub fn absolute_tolerance(rtol: f64) -> StateVector {
 /// Everything computed with the derivative, for output and events.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Diagnostics {
-    /// Geodetic position.
-    pub geodetic: Geodetic,
+    /// Height above the WGS-84 ellipsoid, m (latitude and longitude, which the equations
+    /// of motion do not need, are a trajectory row's).
+    pub alt_geodetic_m: f64,
     /// The NED frame there.
     pub dcm_ned_from_ecef: Matrix3,
     /// Mach number.
@@ -328,10 +329,10 @@ pub fn derivative(
 ) -> Result<(StateVector, Diagnostics), FlightError> {
     let m = ctx.mission;
     let s = RigidBodyState::unpack(x);
-    let (geodetic, c_ned_ecef) = ecef_to_geodetic_and_ned(&s.r_ecef);
+    let (alt_geodetic_m, c_ned_ecef) = altitude_and_ned(&s.r_ecef);
     let air = m
         .atmosphere
-        .state_at(geodetic.alt_m)
+        .state_at(alt_geodetic_m)
         .map_err(|e| FlightError::Environment { t_s, source: e })?;
     let mass = stack_mass(ctx, t_s);
     let omega_e = m.earth_rotation.omega_ecef();
@@ -403,7 +404,7 @@ pub fn derivative(
 
     let specific_force_body = (f_aero_body + f_thrust_body) / mass.mass_kg;
     let diagnostics = Diagnostics {
-        geodetic,
+        alt_geodetic_m,
         dcm_ned_from_ecef: c_ned_ecef,
         mach,
         qbar_pa,

@@ -15,7 +15,7 @@ use crate::error::FlightError;
 use crate::frames::{
     dcm_from_quat, dcm_ned_from_ecef, ecef_to_geodetic, euler321_from_quat, flight_path_angle_rad,
     geodetic_to_ecef, heading_rad, quat_from_dcm, quat_from_euler321, transport_rate_ned_rad_s,
-    Euler321, Vector3,
+    Euler321, Geodetic, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode, GuidancePhase};
 use crate::integrate::{
@@ -165,6 +165,8 @@ pub struct TrajectoryRow {
     pub stage: StageNumber,
     /// State.
     pub state: RigidBodyState,
+    /// Geodetic position (WGS-84).
+    pub geodetic: Geodetic,
     /// Derived quantities.
     pub diagnostics: Diagnostics,
     /// Inertial velocity expressed in ECEF axes (v + ω × r), m/s.
@@ -535,11 +537,11 @@ impl<'m> Simulation<'m> {
     fn condition_value(&self, c: Condition, x: &StateVector, d: &Diagnostics) -> f64 {
         match c {
             Condition::Liftoff => d.thrust_minus_weight_n,
-            Condition::FairingAltitude(a) => d.geodetic.alt_m - a,
+            Condition::FairingAltitude(a) => d.alt_geodetic_m - a,
             Condition::FairingQbar(q) => q - d.qbar_pa,
             // Radial velocity (Earth-relative and inertial are the same: ω × r ⊥ r).
             Condition::Apogee => -(x[0] * x[3] + x[1] * x[4] + x[2] * x[5]),
-            Condition::Impact => -d.geodetic.alt_m,
+            Condition::Impact => -d.alt_geodetic_m,
             // Unbound or circular: no apogee to wait for.
             Condition::ApogeeIgnition(_, offset_s) => self
                 .apogee_timing(x)
@@ -592,7 +594,7 @@ impl<'m> Simulation<'m> {
             steps += 1;
             let ctx = self.context();
             let d = &current.aux;
-            let coasting = d.thrust_n <= 0.0 && d.geodetic.alt_m > 120_000.0;
+            let coasting = d.thrust_n <= 0.0 && d.alt_geodetic_m > 120_000.0;
             let integ = &self.mission.integrator;
             let h_nominal = match (integ.method, self.options.dof, coasting) {
                 (IntegratorMethod::Adaptive, _, _) => self.adaptive_h,
@@ -920,6 +922,7 @@ impl<'m> Simulation<'m> {
             t_s: self.t_s,
             phase: self.mode.phase(),
             stage: StageNumber::of_index(self.bottom),
+            geodetic: ecef_to_geodetic(&s.r_ecef),
             state: s,
             diagnostics: d,
             v_inertial_ecef,

@@ -62,9 +62,9 @@ impl TrajectoryNumbers {
         let d = &r.diagnostics;
         let s = &r.state;
         Self {
-            lat_deg: Num(d.geodetic.lat_rad.to_degrees()),
-            lon_deg: Num(d.geodetic.lon_rad.to_degrees()),
-            alt_geodetic_m: Num(d.geodetic.alt_m),
+            lat_deg: Num(r.geodetic.lat_rad.to_degrees()),
+            lon_deg: Num(r.geodetic.lon_rad.to_degrees()),
+            alt_geodetic_m: Num(r.geodetic.alt_m),
             x_ecef_m: Num(s.r_ecef.x),
             y_ecef_m: Num(s.r_ecef.y),
             z_ecef_m: Num(s.r_ecef.z),

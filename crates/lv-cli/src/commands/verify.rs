@@ -68,9 +68,9 @@ impl Quantity {
     fn of(self, r: &TrajectoryRow) -> f64 {
         let w = r.state.w_body_rad_s;
         match self {
-            Self::AltM => r.diagnostics.geodetic.alt_m,
-            Self::LatDeg => r.diagnostics.geodetic.lat_rad.to_degrees(),
-            Self::LonDeg => r.diagnostics.geodetic.lon_rad.to_degrees(),
+            Self::AltM => r.geodetic.alt_m,
+            Self::LatDeg => r.geodetic.lat_rad.to_degrees(),
+            Self::LonDeg => r.geodetic.lon_rad.to_degrees(),
             Self::VDownMps => (r.diagnostics.dcm_ned_from_ecef * r.state.v_ecef).z,
             Self::YawDeg => r.euler_ned.yaw_rad.to_degrees(),
             Self::PitchDeg => r.euler_ned.pitch_rad.to_degrees(),

@@ -51,54 +51,112 @@ pub fn ecef_to_geodetic(r_ecef: &Vector3) -> Geodetic {
 }
 
 /// [`ecef_to_geodetic`] and the NED frame there (`dcm_ned_from_ecef`), the DCM built from
-/// the sines and cosines the inversion already has (no further trigonometry): the
-/// per-step form the equations of motion use.
+/// the sines and cosines the inversion already has (no further trigonometry).
 pub fn ecef_to_geodetic_and_ned(r_ecef: &Vector3) -> (Geodetic, Matrix3) {
-    let (x, y, z) = (r_ecef.x, r_ecef.y, r_ecef.z);
-    let p = x.hypot(y);
-    if p < 1e-9 {
-        // On the polar axis: latitude ±90°, height above the pole.
-        let lat_rad = if z >= 0.0 {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            -std::f64::consts::FRAC_PI_2
-        };
-        let g = Geodetic {
-            lat_rad,
-            lon_rad: 0.0,
-            alt_m: z.abs() - B_M,
-        };
-        return (g, dcm_ned_from_ecef(lat_rad, 0.0));
-    }
-    let a2 = A_M * A_M;
-    let b2 = B_M * B_M;
-    let z2 = z * z;
-    let f = 54.0 * b2 * z2;
-    let g = p * p + (1.0 - E2) * z2 - E2 * (a2 - b2);
-    let c = E2 * E2 * f * p * p / (g * g * g);
-    let s = (1.0 + c + (c * c + 2.0 * c).sqrt()).cbrt();
-    let k = s + 1.0 + 1.0 / s;
-    let big_p = f / (3.0 * k * k * g * g);
-    let q = (1.0 + 2.0 * E2 * E2 * big_p).sqrt();
-    let r0 = -(big_p * E2 * p) / (1.0 + q)
-        + (0.5 * a2 * (1.0 + 1.0 / q)
-            - big_p * (1.0 - E2) * z2 / (q * (1.0 + q))
-            - 0.5 * big_p * p * p)
-            .max(0.0)
-            .sqrt();
-    let u = ((p - E2 * r0).powi(2) + z2).sqrt();
-    let v = ((p - E2 * r0).powi(2) + (1.0 - E2) * z2).sqrt();
-    let z0 = b2 * z / (A_M * v);
-    let num = z + EP2 * z0;
-    let hyp = num.hypot(p);
-    let (s_lat, c_lat) = (num / hyp, p / hyp);
-    let (s_lon, c_lon) = (y / p, x / p);
+    let i = Inversion::of(r_ecef);
     let geodetic = Geodetic {
-        lat_rad: num.atan2(p),
-        lon_rad: y.atan2(x),
-        alt_m: u * (1.0 - b2 / (A_M * v)),
+        lat_rad: i.lat_rad(),
+        lon_rad: i.lon_rad(),
+        alt_m: i.alt_m,
     };
-    (geodetic, ned_from_sines(s_lat, c_lat, s_lon, c_lon))
+    (geodetic, i.dcm_ned_from_ecef())
+}
+
+/// The height above the ellipsoid (m) and the NED frame (`dcm_ned_from_ecef`) at an ECEF
+/// position: [`ecef_to_geodetic_and_ned`] without the two arc tangents of latitude and
+/// longitude, the per-evaluation form the equations of motion use (they need neither
+/// angle). The same bits as the full inversion's height and frame.
+pub fn altitude_and_ned(r_ecef: &Vector3) -> (f64, Matrix3) {
+    let i = Inversion::of(r_ecef);
+    (i.alt_m, i.dcm_ned_from_ecef())
+}
+
+/// Heikkinen's inversion up to the angles: the height, and the latitude and longitude as
+/// the (unnormalized) sine and cosine pairs their arc tangents take.
+struct Inversion {
+    alt_m: f64,
+    /// On the polar axis: ±90°, longitude 0.
+    polar_lat_rad: Option<f64>,
+    /// Latitude: atan2(lat_num, p).
+    lat_num: f64,
+    p: f64,
+    /// Longitude: atan2(y, x).
+    x: f64,
+    y: f64,
+}
+
+impl Inversion {
+    fn of(r_ecef: &Vector3) -> Self {
+        let (x, y, z) = (r_ecef.x, r_ecef.y, r_ecef.z);
+        let p = x.hypot(y);
+        if p < 1e-9 {
+            // On the polar axis: latitude ±90°, height above the pole.
+            let lat_rad = if z >= 0.0 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                -std::f64::consts::FRAC_PI_2
+            };
+            return Self {
+                alt_m: z.abs() - B_M,
+                polar_lat_rad: Some(lat_rad),
+                lat_num: 0.0,
+                p,
+                x,
+                y,
+            };
+        }
+        let a2 = A_M * A_M;
+        let b2 = B_M * B_M;
+        let z2 = z * z;
+        let f = 54.0 * b2 * z2;
+        let g = p * p + (1.0 - E2) * z2 - E2 * (a2 - b2);
+        let c = E2 * E2 * f * p * p / (g * g * g);
+        let s = (1.0 + c + (c * c + 2.0 * c).sqrt()).cbrt();
+        let k = s + 1.0 + 1.0 / s;
+        let big_p = f / (3.0 * k * k * g * g);
+        let q = (1.0 + 2.0 * E2 * E2 * big_p).sqrt();
+        let r0 = -(big_p * E2 * p) / (1.0 + q)
+            + (0.5 * a2 * (1.0 + 1.0 / q)
+                - big_p * (1.0 - E2) * z2 / (q * (1.0 + q))
+                - 0.5 * big_p * p * p)
+                .max(0.0)
+                .sqrt();
+        let u = ((p - E2 * r0).powi(2) + z2).sqrt();
+        let v = ((p - E2 * r0).powi(2) + (1.0 - E2) * z2).sqrt();
+        let z0 = b2 * z / (A_M * v);
+        Self {
+            alt_m: u * (1.0 - b2 / (A_M * v)),
+            polar_lat_rad: None,
+            lat_num: z + EP2 * z0,
+            p,
+            x,
+            y,
+        }
+    }
+
+    fn lat_rad(&self) -> f64 {
+        self.polar_lat_rad
+            .unwrap_or_else(|| self.lat_num.atan2(self.p))
+    }
+
+    fn lon_rad(&self) -> f64 {
+        match self.polar_lat_rad {
+            Some(_) => 0.0,
+            None => self.y.atan2(self.x),
+        }
+    }
+
+    fn dcm_ned_from_ecef(&self) -> Matrix3 {
+        match self.polar_lat_rad {
+            Some(lat_rad) => dcm_ned_from_ecef(lat_rad, 0.0),
+            None => {
+                let hyp = self.lat_num.hypot(self.p);
+                let (s_lat, c_lat) = (self.lat_num / hyp, self.p / hyp);
+                let (s_lon, c_lon) = (self.y / self.p, self.x / self.p);
+                ned_from_sines(s_lat, c_lat, s_lon, c_lon)
+            }
+        }
+    }
 }
 
 /// Transport rate: the angular velocity of the NED frame relative to ECEF, in NED axes,
@@ -144,6 +202,30 @@ fn ned_from_sines(s_lat: f64, c_lat: f64, s_lon: f64, c_lon: f64) -> Matrix3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_altitude_and_frame_alone_are_the_full_inversions_bit_for_bit() {
+        let mut points = vec![
+            Vector3::new(0.0, 0.0, 7.0e6),
+            Vector3::new(0.0, 0.0, -6.4e6),
+        ];
+        for lat in (-90..=90).step_by(15) {
+            for lon in (-180..180).step_by(45) {
+                for alt in [-5.0e3, 0.0, 117.0, 86.0e3, 741.3e3, 3.6e7] {
+                    let g = Geodetic::from_degrees(f64::from(lat), f64::from(lon), alt);
+                    points.push(geodetic_to_ecef(&g));
+                }
+            }
+        }
+        for r in points {
+            let (g, dcm) = ecef_to_geodetic_and_ned(&r);
+            let (alt_m, dcm_alone) = altitude_and_ned(&r);
+            assert_eq!(alt_m.to_bits(), g.alt_m.to_bits(), "{r:?}");
+            for (a, b) in dcm.iter().zip(dcm_alone.iter()) {
+                assert_eq!(a.to_bits(), b.to_bits(), "{r:?}");
+            }
+        }
+    }
 
     #[test]
     fn equator_and_pole_points() {

@@ -39,8 +39,8 @@ pub use angles::{
 };
 pub use earth_rotation::{earth_rotation_angle_rad, EarthRotation, Epoch};
 pub use geodesy::{
-    dcm_ned_from_ecef, ecef_to_geodetic, ecef_to_geodetic_and_ned, geodetic_to_ecef,
-    transport_rate_ned_rad_s, Geodetic,
+    altitude_and_ned, dcm_ned_from_ecef, ecef_to_geodetic, ecef_to_geodetic_and_ned,
+    geodetic_to_ecef, transport_rate_ned_rad_s, Geodetic,
 };
 pub use rotation::{
     dcm_from_euler321, dcm_from_quat, euler321_from_dcm, euler321_from_quat, quat_from_dcm,
