@@ -49,8 +49,8 @@ pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Erro
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
-/// A CSV writer for rows whose header is written separately (with [`header`] or
-/// [`write_header`]): `\n` line ends, cells quoted only when necessary.
+/// A CSV writer for rows whose header is written separately (its columns from [`header`],
+/// written with `write_record`): `\n` line ends, cells quoted only when necessary.
 pub fn writer<W: io::Write>(w: W) -> csv::Writer<W> {
     csv::WriterBuilder::new()
         .has_headers(false)
@@ -83,11 +83,6 @@ pub fn header<T: Serialize>(sample: &T) -> Vec<String> {
         .and_then(Result::ok)
         .map(|r| r.iter().map(String::from).collect())
         .unwrap_or_default()
-}
-
-/// Writes a header line of `columns`, quoted where a name needs it.
-pub fn write_header<W: io::Write>(w: &mut csv::Writer<W>, columns: &[String]) -> csv::Result<()> {
-    w.write_record(columns)
 }
 
 /// The header line of `columns` as text, without its line end (a study's fingerprint and

@@ -210,70 +210,54 @@ impl ColumnPasses {
     }
 }
 
-/// The columns of one summary, read from `mc.csv` in two passes.
-struct SummaryPasses {
-    columns: Vec<(String, ColumnPasses)>,
-}
-
-impl SummaryPasses {
-    /// Streams `path` twice into the statistics of `columns` (name and rows).
-    fn run(
-        path: &Path,
-        columns: &[(String, Rows)],
-        met_column: Option<usize>,
-        mut each_row: impl FnMut(usize, &csv::StringRecord),
-    ) -> Result<Vec<(String, Statistics)>> {
-        let context = || format!("reading {}", path.display());
-        let headers = read_headers(path)?;
-        let mut passes = SummaryPasses {
-            columns: columns
-                .iter()
-                .map(|(name, rows)| {
-                    let index = headers
-                        .iter()
-                        .position(|h| h == name)
-                        .with_context(|| format!("{}: no column {name}", path.display()))?;
-                    Ok((name.clone(), ColumnPasses::new(index, *rows)))
-                })
-                .collect::<Result<_>>()?,
-        };
-        for pass in [1, 2] {
-            let mut reader = csv::Reader::from_path(path).with_context(context)?;
-            let mut record = csv::StringRecord::new();
-            let mut row = 0_usize;
-            while reader.read_record(&mut record).with_context(context)? {
-                if pass == 1 {
-                    each_row(row, &record);
-                }
-                let met = met_column.is_some_and(|i| record.get(i) == Some("met"));
-                for (_, c) in &mut passes.columns {
-                    let take = match c.rows {
-                        Rows::Samples => row > 0,
-                        Rows::SamplesMet => row > 0 && met,
-                    };
-                    let value = record.get(c.index).and_then(|v| v.parse::<f64>().ok());
-                    if let (true, Some(v)) = (take, value) {
-                        if pass == 1 {
-                            c.first(v);
-                        } else {
-                            c.second(v);
-                        }
+/// Streams `path` (whose header is `headers`) twice into the statistics of `columns`
+/// (name and rows), handing each record to `each_row` once, with its row number.
+fn column_statistics(
+    path: &Path,
+    headers: &[String],
+    columns: &[(String, Rows)],
+    met_column: Option<usize>,
+    mut each_row: impl FnMut(usize, &csv::StringRecord),
+) -> Result<Vec<(String, Statistics)>> {
+    let context = || format!("reading {}", path.display());
+    let mut passes: Vec<ColumnPasses> = columns
+        .iter()
+        .map(|(name, rows)| Ok(ColumnPasses::new(column_of(headers, name, path)?, *rows)))
+        .collect::<Result<_>>()?;
+    for pass in [1, 2] {
+        let mut reader = csv::Reader::from_path(path).with_context(context)?;
+        let mut record = csv::StringRecord::new();
+        let mut row = 0_usize;
+        while reader.read_record(&mut record).with_context(context)? {
+            if pass == 1 {
+                each_row(row, &record);
+            }
+            let met = met_column.is_some_and(|i| record.get(i) == Some("met"));
+            for c in &mut passes {
+                let take = match c.rows {
+                    Rows::Samples => row > 0,
+                    Rows::SamplesMet => row > 0 && met,
+                };
+                let value = record.get(c.index).and_then(|v| v.parse::<f64>().ok());
+                if let (true, Some(v)) = (take, value) {
+                    if pass == 1 {
+                        c.first(v);
+                    } else {
+                        c.second(v);
                     }
                 }
-                row += 1;
             }
-            if pass == 1 {
-                for (_, c) in &mut passes.columns {
-                    c.start_second();
-                }
-            }
+            row += 1;
         }
-        Ok(passes
-            .columns
-            .into_iter()
-            .map(|(name, c)| (name, c.finish()))
-            .collect())
+        if pass == 1 {
+            passes.iter_mut().for_each(ColumnPasses::start_second);
+        }
     }
+    Ok(columns
+        .iter()
+        .zip(passes)
+        .map(|((name, _), c)| (name.clone(), c.finish()))
+        .collect())
 }
 
 /// The header of a CSV file.
@@ -383,19 +367,14 @@ impl McSummary {
             .iter()
             .map(|c| column_of(&headers, c, path))
             .collect::<Result<_>>()?;
+        let drawn_names: Vec<String> = study.dispersions.iter().map(|d| d.column_name()).collect();
         let mut columns: Vec<(String, Rows)> = insertion_columns
             .iter()
-            .map(String::as_str)
-            .chain(DELTA_COLUMNS)
-            .chain(study.dispersions.iter().map(|_| ""))
-            .map(|c| (c.to_string(), Rows::Samples))
+            .cloned()
+            .chain(DELTA_COLUMNS.map(String::from))
+            .chain(drawn_names.iter().cloned())
+            .map(|c| (c, Rows::Samples))
             .collect();
-        // The drawn columns, by name.
-        let drawn_names: Vec<String> = study.dispersions.iter().map(|d| d.column_name()).collect();
-        let first_drawn = columns.len() - drawn_names.len();
-        for (slot, name) in columns[first_drawn..].iter_mut().zip(&drawn_names) {
-            slot.0 = name.clone();
-        }
         let retarget = problem
             .map(|p| RetargetColumns::of(p, &headers, path))
             .transpose()?;
@@ -411,8 +390,9 @@ impl McSummary {
             .iter()
             .map(|c| (c.clone(), None))
             .collect();
-        let stats = SummaryPasses::run(
+        let stats = column_statistics(
             path,
+            &headers,
             &columns,
             retarget.as_ref().map(|r| r.status_at),
             |row, record| {
