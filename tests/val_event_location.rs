@@ -8,11 +8,25 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, EventKind, Flight, FlightOptions};
 use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
 
+/// The nominal with `method` in every regime (6DOF powered, 6DOF coasts, 3DOF) and the
+/// adaptive method at rtol 1e-9.
 fn mission(method: &str) -> Mission {
-    let text = DEFAULT_MISSION_TOML.replace(
-        "method = \"rk4\"",
-        &format!("method = \"{method}\"\nrelative_tolerance = 1e-9"),
-    );
+    let mut text = DEFAULT_MISSION_TOML.to_string();
+    for (from, to) in [
+        // `method` and `coast_method`.
+        ("method = \"rk4\" ", format!("method = \"{method}\" ")),
+        (
+            "method_3dof = \"adaptive\"",
+            format!("method_3dof = \"{method}\""),
+        ),
+        (
+            "relative_tolerance = 1e-8",
+            "relative_tolerance = 1e-9".to_string(),
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        text = text.replace(from, &to);
+    }
     Mission::from_toml_str(&text, "events.toml", FileSource::Embedded).unwrap()
 }
 

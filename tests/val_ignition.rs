@@ -110,7 +110,7 @@ fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apoge
                 let t_nom = event_time(&nominal, "stage4_ignition");
                 assert_eq!(t_ign < t_nom, delta < 0.0, "{t_ign} vs {t_nom}");
             } else {
-                assert_eq!(t_ign, 500.5554670277255);
+                assert_eq!(t_ign, nominal_stage4_ignition_s());
             }
             // Stage 4 starts 109 s before the coast apogee and climbs under power: on either
             // rule the insertion altitude moves with the coast apogee (within 25 %).
@@ -141,12 +141,12 @@ fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apoge
 #[test]
 fn ignition_rules_are_validated_with_their_key_paths() {
     let base = lv_core::mission::DEFAULT_MISSION_TOML;
+    // The targeted stage-4 time as the file writes it (Display's shortest round trip).
+    let stage4 = nominal_stage4_ignition_s();
+    let clock4 = format!("trigger = \"clock\"\ntime_s = {stage4}");
+    let apogee4 = format!("trigger = \"apogee\"\ntime_s = {stage4}");
     let cases = [
-        (
-            "trigger = \"clock\"\ntime_s = 500.5554670277255",
-            "trigger = \"apogee\"\ntime_s = 500.5554670277255",
-            None,
-        ),
+        (clock4.as_str(), apogee4.as_str(), None),
         (
             "trigger = \"clock\"\ntime_s = 130.0",
             "trigger = \"apogee\"\ntime_s = 130.0",
@@ -192,4 +192,10 @@ fn ignition_rules_are_validated_with_their_key_paths() {
         e.contains("flight.ignition") && e.contains("on an event"),
         "{e}"
     );
+}
+
+/// The nominal's stage-4 clock ignition, s: the value `lvs target` wrote into the file.
+fn nominal_stage4_ignition_s() -> f64 {
+    let m = lv_core::mission::Mission::default_mission().unwrap();
+    m.flight.clock_ignition_s()[3].expect("the nominal's stage 4 is on the clock")
 }

@@ -76,12 +76,12 @@ fn val_3dof_and_6dof_nominal_trajectories_agree() {
 
 #[test]
 fn val_rk4_and_the_adaptive_method_agree_on_insertion() {
-    // The paper's fixed-step RK4 (0.02 s powered, 0.1 s coast) against Dormand–Prince 5(4)
+    // The paper's fixed-step RK4 (0.0625 s powered, 0.5 s coast) against Dormand–Prince 5(4)
     // with error control at rtol 1e-9: the bound is 100 m in insertion altitude.
-    let text = lv_core::mission::DEFAULT_MISSION_TOML.replace(
-        "method = \"rk4\"",
-        "method = \"adaptive\"\nrelative_tolerance = 1e-9",
-    );
+    let text = lv_core::mission::DEFAULT_MISSION_TOML
+        .replace("method = \"rk4\" ", "method = \"adaptive\" ")
+        .replace("relative_tolerance = 1e-8", "relative_tolerance = 1e-9");
+    assert!(!text.contains("\"rk4\""), "every regime adaptive");
     let adaptive = lv_core::mission::Mission::from_toml_str(
         &text,
         "adaptive.toml",

@@ -201,6 +201,15 @@ impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
         derivative(self, t_s, y)
     }
 
+    /// [`derivative`] without building its [`Diagnostics`] (the equations inlined, so that
+    /// what only the diagnostics need is not computed and nothing is copied out).
+    fn rate(&self, t_s: f64, y: &StateVector) -> Result<StateVector, FlightError> {
+        match evaluate(self, t_s, y) {
+            Ok((dx, _)) => Ok(dx),
+            Err(e) => Err(e),
+        }
+    }
+
     fn post_step(&self, y: &mut StateVector) {
         let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
         for i in 6..10 {
@@ -327,9 +336,26 @@ pub fn derivative(
     t_s: f64,
     x: &StateVector,
 ) -> Result<(StateVector, Diagnostics), FlightError> {
+    evaluate(ctx, t_s, x)
+}
+
+/// The equations of motion, inlined into [`derivative`] and into the integrator's
+/// [`OdeSystem::rate`].
+#[inline(always)]
+fn evaluate(
+    ctx: &PhaseContext,
+    t_s: f64,
+    x: &StateVector,
+) -> Result<(StateVector, Diagnostics), FlightError> {
     let m = ctx.mission;
-    let s = RigidBodyState::unpack(x);
-    let (alt_geodetic_m, c_ned_ecef) = altitude_and_ned(&s.r_ecef);
+    let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
+    let v_ecef: Vector3 = x.fixed_rows::<3>(3).into_owned();
+    // The attitude, rates and nozzle of the state are the 6DOF model's alone.
+    let rigid = match ctx.dof {
+        Dof::Six => Some(RigidBodyState::unpack(x)),
+        Dof::Three => None,
+    };
+    let (alt_geodetic_m, c_ned_ecef) = altitude_and_ned(&r_ecef);
     let air = m
         .atmosphere
         .state_at(alt_geodetic_m)
@@ -353,25 +379,22 @@ pub fn derivative(
     };
     let g = m
         .gravity
-        .acceleration_ecef(&s.r_ecef)
+        .acceleration_ecef(&r_ecef)
         .map_err(|e| FlightError::Environment { t_s, source: e })?;
     let weight_n = mass.mass_kg * g.norm();
 
     let q_cmd = ctx.guidance.command(
         ctx.mode,
         t_s,
-        &s.r_ecef,
-        &s.v_ecef,
+        &r_ecef,
+        &v_ecef,
         &c_ned_ecef,
         thrust_n / mass.mass_kg,
     );
-    let q_flown = match ctx.dof {
-        Dof::Three => q_cmd,
-        Dof::Six => s.q_body_from_ecef,
-    };
+    let q_flown = rigid.map_or(q_cmd, |s| s.q_body_from_ecef);
     let c_body_ecef = dcm_from_quat(&q_flown);
     // Air-relative velocity: the atmosphere rotates with the Earth (no wind).
-    let v_air_body = c_body_ecef * s.v_ecef;
+    let v_air_body = c_body_ecef * v_ecef;
     let speed = v_air_body.norm();
     let mach = mach_number(speed, air.speed_of_sound_m_s);
     let qbar_pa = dynamic_pressure_pa(air.density_kg_m3, speed);
@@ -392,13 +415,16 @@ pub fn derivative(
         _ => (Vector3::zeros(), Vector3::zeros(), false),
     };
 
-    let tvc_rad = match ctx.dof {
-        Dof::Three => [0.0, 0.0],
-        Dof::Six => s.tvc_rad,
+    let tvc_rad = rigid.map_or([0.0, 0.0], |s| s.tvc_rad);
+    let f_thrust_body = if tvc_rad == [0.0, 0.0] {
+        // The general form's bits (sin 0 = 0, cos 0 = 1, the signs of zero kept) without
+        // its sines.
+        Vector3::new(thrust_n, thrust_n * -0.0, thrust_n * 0.0)
+    } else {
+        let (sp, cp) = tvc_rad[0].sin_cos();
+        let (sy, cy) = tvc_rad[1].sin_cos();
+        thrust_n * Vector3::new(cp * cy, -sy, sp * cy)
     };
-    let (sp, cp) = tvc_rad[0].sin_cos();
-    let (sy, cy) = tvc_rad[1].sin_cos();
-    let f_thrust_body = thrust_n * Vector3::new(cp * cy, -sy, sp * cy);
     let lever_body = Vector3::new(x_nozzle_m, 0.0, 0.0) - mass.cg_body_m;
     let m_thrust_body = lever_body.cross(&f_thrust_body);
 
@@ -423,11 +449,11 @@ pub fn derivative(
         return Ok((dx, diagnostics));
     }
     let a_ecef = c_body_ecef.transpose() * specific_force_body + g
-        - omega_e.cross(&omega_e.cross(&s.r_ecef))
-        - 2.0 * omega_e.cross(&s.v_ecef);
-    dx.fixed_rows_mut::<3>(0).copy_from(&s.v_ecef);
+        - omega_e.cross(&omega_e.cross(&r_ecef))
+        - 2.0 * omega_e.cross(&v_ecef);
+    dx.fixed_rows_mut::<3>(0).copy_from(&v_ecef);
     dx.fixed_rows_mut::<3>(3).copy_from(&a_ecef);
-    if ctx.dof == Dof::Six {
+    if let Some(s) = rigid {
         // In 6DOF the attitude flown is the state's, so `c_body_ecef` is its DCM.
         let w_rel = s.w_body_rad_s - c_body_ecef * omega_e;
         let j: &Matrix3 = &mass.inertia_cg_kg_m2;

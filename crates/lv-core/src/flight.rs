@@ -319,6 +319,8 @@ struct Simulation<'m> {
     steps_above_tolerance: usize,
     /// Next trial step of the adaptive method, s.
     adaptive_h: f64,
+    /// The last step was adaptive (a regime entered adaptively starts from its own step).
+    stepping_adaptively: bool,
     /// Tolerances and limits of the adaptive method's steps.
     adaptive_options: StepOptions<STATE_LEN>,
     /// Mass properties of the attached parts other than the active stage.
@@ -432,6 +434,7 @@ impl<'m> Simulation<'m> {
             aero_outside: 0,
             steps_above_tolerance: 0,
             adaptive_h: mission.integrator.step_s,
+            stepping_adaptively: false,
             adaptive_options: StepOptions {
                 relative_tolerance: mission.integrator.relative_tolerance,
                 absolute_tolerance: absolute_tolerance(mission.integrator.relative_tolerance),
@@ -447,6 +450,18 @@ impl<'m> Simulation<'m> {
         };
         sim.refresh_fixed_mass();
         sim
+    }
+
+    /// The next time (s) after now where the equations' right-hand side has a corner: a
+    /// node of the burning stage's thrust curve or of the steering law.
+    fn next_corner_s(&self) -> f64 {
+        let thrust = match self.active {
+            Some(k) if self.active_burning => self.mission.vehicle.stages[k]
+                .propulsion
+                .next_corner_s(self.ignition_s[k], self.t_s),
+            _ => f64::INFINITY,
+        };
+        thrust.min(self.mode.next_corner_s(self.t_s))
     }
 
     fn context(&self) -> PhaseContext<'_> {
@@ -596,12 +611,19 @@ impl<'m> Simulation<'m> {
             let d = &current.aux;
             let coasting = d.thrust_n <= 0.0 && d.alt_geodetic_m > 120_000.0;
             let integ = &self.mission.integrator;
-            let h_nominal = match (integ.method, self.options.dof, coasting) {
-                (IntegratorMethod::Adaptive, _, _) => self.adaptive_h,
-                (_, Dof::Three, false) => integ.step_3dof_s,
-                (_, Dof::Three, true) => integ.step_3dof_s.max(integ.coast_step_s),
-                (_, Dof::Six, false) => integ.step_s,
-                (_, Dof::Six, true) => integ.coast_step_s,
+            // Each regime's method and step (the fixed one, or the adaptive one's first).
+            let (method, h_regime) = match (self.options.dof, coasting) {
+                (Dof::Three, false) => (integ.method_3dof, integ.step_3dof_s),
+                (Dof::Three, true) => {
+                    (integ.method_3dof, integ.step_3dof_s.max(integ.coast_step_s))
+                }
+                (Dof::Six, false) => (integ.method, integ.step_s),
+                (Dof::Six, true) => (integ.coast_method, integ.coast_step_s),
+            };
+            let adaptive = method == IntegratorMethod::Adaptive;
+            let h_nominal = match (adaptive, self.stepping_adaptively) {
+                (true, true) => self.adaptive_h,
+                _ => h_regime,
             };
             let next_event = self
                 .schedule
@@ -609,10 +631,17 @@ impl<'m> Simulation<'m> {
                 .map(|e| e.0)
                 .find(|&te| te > self.t_s)
                 .unwrap_or(f64::INFINITY);
-            // The step ends exactly on the nearest boundary when one is within reach.
-            let boundary = next_event.min(next_output).min(max_time);
+            // The step ends exactly on the nearest boundary when one is within reach. Fixed
+            // steps land on the output times too; adaptive ones take the length their error
+            // allows and the rows between come from their dense output.
+            let boundary = if adaptive {
+                // And on the corners of the thrust curve and of the steering law, which an
+                // error-controlled step would otherwise find by rejection.
+                next_event.min(self.next_corner_s()).min(max_time)
+            } else {
+                next_event.min(next_output).min(max_time)
+            };
             let remaining = boundary - self.t_s;
-            let adaptive = integ.method == IntegratorMethod::Adaptive;
             let (h, mut lands_on) = if remaining <= h_nominal * (1.0 + 1e-9) {
                 (remaining, Some(boundary))
             } else if adaptive && remaining < 2.0 * h_nominal {
@@ -621,9 +650,9 @@ impl<'m> Simulation<'m> {
             } else {
                 (h_nominal, None)
             };
-            let mut next_adaptive_h = self.adaptive_h;
+            let mut next_adaptive_h = if adaptive { h_nominal } else { self.adaptive_h };
             let mut above_tolerance = false;
-            let step = match integ.method {
+            let step = match method {
                 IntegratorMethod::Rk4 => step_fixed(&ctx, Method::Rk4, &current, h)?,
                 IntegratorMethod::Adaptive => {
                     let AdaptiveStep { step, report } = step_adaptive(
@@ -636,7 +665,7 @@ impl<'m> Simulation<'m> {
                     // A step cut short to land on a boundary keeps the trial step for the
                     // next one; a step the error shortened starts from the proposal.
                     next_adaptive_h = if lands_on.is_some() && report.attempts == 1 {
-                        report.h_next_s.max(self.adaptive_h)
+                        report.h_next_s.max(h_nominal)
                     } else {
                         report.h_next_s
                     };
@@ -675,6 +704,19 @@ impl<'m> Simulation<'m> {
                 }
             }
             let step_end_s = step.t1_s();
+            // Output times inside the step, before where it ends (its end or the event):
+            // rows on the dense output, each with the derivative's diagnostics at its own
+            // (interpolated) state.
+            let t_end_s = match fired {
+                Some((_, t_event)) if t_event < step_end_s => t_event,
+                _ => lands_on.unwrap_or(step_end_s),
+            };
+            let mut inside = Vec::new();
+            while adaptive && next_output < t_end_s {
+                inside.push(dense_point(&ctx, &step, next_output)?);
+                outputs_done += 1;
+                next_output = outputs_done as f64 * interval;
+            }
             let (fired, mut end) = match fired {
                 Some((c, t_event)) if t_event < step.t1_s() => {
                     lands_on = Some(t_event);
@@ -686,7 +728,12 @@ impl<'m> Simulation<'m> {
             if end.y.iter().any(|v| !v.is_finite()) {
                 return Err(FlightError::NonFinite { t_s: end.t_s });
             }
+            for p in inside {
+                self.track_extremes(&p.aux, false);
+                self.rows.push(self.row_at(p.t_s, &p.y, p.aux));
+            }
             self.adaptive_h = next_adaptive_h;
+            self.stepping_adaptively = adaptive;
             self.steps_above_tolerance += usize::from(above_tolerance);
             self.t_s = lands_on.unwrap_or(step_end_s);
             end.t_s = self.t_s;
@@ -913,13 +960,18 @@ impl<'m> Simulation<'m> {
 
     /// A row from diagnostics already computed at the current state.
     fn row_with(&self, d: Diagnostics) -> TrajectoryRow {
-        let s = RigidBodyState::unpack(&self.x);
+        self.row_at(self.t_s, &self.x, d)
+    }
+
+    /// The row of state `x` at `t_s` (s) within the current step, with its diagnostics.
+    fn row_at(&self, t_s: f64, x: &StateVector, d: Diagnostics) -> TrajectoryRow {
+        let s = RigidBodyState::unpack(x);
         let c_ned = d.dcm_ned_from_ecef;
         let v_inertial_ecef = self.v_inertial_ecef(&s);
         let v_ned = c_ned * s.v_ecef;
         let q_body_from_ned = d.q_body_from_ecef * quat_from_dcm(&c_ned).inverse();
         TrajectoryRow {
-            t_s: self.t_s,
+            t_s,
             phase: self.mode.phase(),
             stage: StageNumber::of_index(self.bottom),
             geodetic: ecef_to_geodetic(&s.r_ecef),

@@ -77,6 +77,19 @@ impl std::fmt::Display for GuidancePhase {
 }
 
 impl GuidanceMode {
+    /// The first time after `t_s` (s) where the law's command has a corner (a node of a
+    /// pitch program); infinite if none.
+    pub fn next_corner_s(&self, t_s: f64) -> f64 {
+        match self {
+            Self::PitchProgram { time_s, .. } => time_s
+                .iter()
+                .copied()
+                .find(|&t| t > t_s)
+                .unwrap_or(f64::INFINITY),
+            _ => f64::INFINITY,
+        }
+    }
+
     /// Which law this is, without its data.
     pub fn phase(&self) -> GuidancePhase {
         match self {
@@ -165,13 +178,14 @@ impl Guidance {
         accel_m_s2: f64,
     ) -> Quaternion {
         let c_ned_ecef = *c_ned_ecef;
-        let q_ned_ecef = quat_from_dcm(&c_ned_ecef);
+        // The NED frame's quaternion only where a law is given in NED angles (most
+        // evaluations need none).
         let ned = |yaw_rad: f64, pitch_rad: f64| {
             quat_from_euler321(&Euler321 {
                 yaw_rad,
                 pitch_rad,
                 roll_rad: 0.0,
-            }) * q_ned_ecef
+            }) * quat_from_dcm(&c_ned_ecef)
         };
         match mode {
             GuidanceMode::Vertical => ned(self.azimuth_rad, FRAC_PI_2),

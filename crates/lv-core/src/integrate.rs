@@ -30,6 +30,16 @@ pub trait OdeSystem<const N: usize> {
         y: &SVector<f64, N>,
     ) -> Result<(SVector<f64, N>, Self::Aux), Self::Error>;
 
+    /// The derivative alone, for a stage whose quantities no one reads. By default the
+    /// derivative's, its quantities dropped; a system that can skip computing them
+    /// overrides it (they must be the same bits).
+    fn rate(&self, t_s: f64, y: &SVector<f64, N>) -> Result<SVector<f64, N>, Self::Error> {
+        match self.derivative(t_s, y) {
+            Ok((dy, _)) => Ok(dy),
+            Err(e) => Err(e),
+        }
+    }
+
     /// Applied to every new state (the end of a step, an interpolated state) before its
     /// derivative is evaluated: a projection back onto an invariant. Nothing by default.
     fn post_step(&self, _y: &mut SVector<f64, N>) {}
@@ -50,6 +60,7 @@ pub struct Point<const N: usize, A> {
 
 impl<const N: usize, A> Point<N, A> {
     /// Evaluates the derivative of `system` at (`t_s`, `y`).
+    #[inline]
     pub fn at<S>(system: &S, t_s: f64, y: SVector<f64, N>) -> Result<Self, S::Error>
     where
         S: OdeSystem<N, Aux = A>,
@@ -278,6 +289,7 @@ impl<const N: usize, A> Step<N, A> {
 type ErrorEstimate<const N: usize> = Option<SVector<f64, N>>;
 
 /// One step of length `h_s` from `start`, and its error estimate when the method has one.
+#[inline]
 fn attempt<S, const N: usize>(
     system: &S,
     method: Method,
@@ -295,9 +307,7 @@ where
     }
 }
 
-/// The derivative alone, for a stage. A match, not `?`: the system's quantities are dropped
-/// where they lie instead of being copied out through the `Try` machinery (5 % of a
-/// flight's time).
+/// The derivative alone, for a stage ([`OdeSystem::rate`]).
 #[inline(always)]
 fn rate<S, const N: usize>(
     system: &S,
@@ -307,13 +317,11 @@ fn rate<S, const N: usize>(
 where
     S: OdeSystem<N>,
 {
-    match system.derivative(t_s, y) {
-        Ok((dy, _)) => Ok(dy),
-        Err(e) => Err(e),
-    }
+    system.rate(t_s, y)
 }
 
 /// [`tableau_attempt`] for RK4, written out.
+#[inline]
 fn rk4_attempt<S, const N: usize>(
     system: &S,
     start: &Point<N, S::Aux>,
@@ -405,6 +413,7 @@ where
 }
 
 /// One step of length `h_s` (s) from `start`.
+#[inline]
 pub fn step_fixed<S, const N: usize>(
     system: &S,
     method: Method,
@@ -414,7 +423,11 @@ pub fn step_fixed<S, const N: usize>(
 where
     S: OdeSystem<N>,
 {
-    Ok(attempt(system, method, start, h_s)?.0)
+    match method {
+        // Straight to RK4's step: no error estimate to unpack, the step moved once.
+        Method::Rk4 => rk4_attempt(system, start, h_s),
+        Method::DormandPrince54 => Ok(tableau_attempt(system, method, start, h_s)?.0),
+    }
 }
 
 /// Tolerances and limits of the adaptive step.

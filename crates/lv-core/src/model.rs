@@ -253,9 +253,14 @@ impl FlightPlan {
 /// Integrator settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegratorSettings {
-    /// Method.
+    /// Method of 6DOF flight under power or in the atmosphere.
     pub method: IntegratorMethod,
-    /// Step (RK4) or initial step (adaptive), s.
+    /// Method of 6DOF flight unpowered above 120 km.
+    pub coast_method: IntegratorMethod,
+    /// Method of the 3DOF model, its coasts included.
+    pub method_3dof: IntegratorMethod,
+    /// Step (RK4) or initial step (adaptive) of 6DOF flight under power or in the
+    /// atmosphere, s.
     pub step_s: f64,
     /// Adaptive relative tolerance.
     pub relative_tolerance: f64,

@@ -512,9 +512,15 @@ pub enum SteeringLawConfig {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorConfig {
-    /// Method.
+    /// Method of 6DOF flight under power or in the atmosphere (where the autopilot flies).
     #[serde(default)]
     pub method: IntegratorMethod,
+    /// Method of 6DOF flight unpowered above 120 km; `method` if not given.
+    #[serde(default)]
+    pub coast_method: Option<IntegratorMethod>,
+    /// Method of the 3DOF model, its coasts included; `method` if not given.
+    #[serde(default)]
+    pub method_3dof: Option<IntegratorMethod>,
     /// Fixed step (RK4) or initial step (adaptive), s.
     #[serde(default = "default_step_s")]
     pub step_s: f64,
@@ -600,6 +606,8 @@ impl Default for IntegratorConfig {
     fn default() -> Self {
         Self {
             method: IntegratorMethod::default(),
+            coast_method: None,
+            method_3dof: None,
             step_s: default_step_s(),
             relative_tolerance: default_rtol(),
             max_time_s: default_max_time_s(),

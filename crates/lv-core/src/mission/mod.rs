@@ -462,6 +462,13 @@ mod tests {
     use crate::environment::AtmosphereModel;
     use crate::params::NamedParam;
 
+    /// The stage-4 ignition time the embedded file holds, s (what `lvs target` wrote), read
+    /// from its text rather than through the builder under test.
+    fn stage4_ignition_in_file_s() -> f64 {
+        let v: toml::Value = toml::from_str(DEFAULT_MISSION_TOML).unwrap();
+        v["flight"]["ignition"][2]["time_s"].as_float().unwrap()
+    }
+
     fn build_with(replace: &str, with: &str) -> Result<Mission, MissionError> {
         assert!(DEFAULT_MISSION_TOML.contains(replace), "{replace}");
         let text = DEFAULT_MISSION_TOML.replacen(replace, with, 1);
@@ -497,7 +504,7 @@ mod tests {
             ]
         );
         let ignition = &t.free[1];
-        assert_eq!(ignition.start, 500.5554670277255);
+        assert_eq!(ignition.start, stage4_ignition_in_file_s());
         assert_eq!(
             (ignition.lower, ignition.upper, ignition.scale),
             (480.0, 560.0, 1.0)
@@ -609,7 +616,12 @@ mod tests {
         assert!((m.vehicle.glow_kg() - glow).abs() < 1e-9);
         assert_eq!(
             m.flight.clock_ignition_s(),
-            vec![Some(0.0), Some(62.0), Some(130.0), Some(500.5554670277255)]
+            vec![
+                Some(0.0),
+                Some(62.0),
+                Some(130.0),
+                Some(stage4_ignition_in_file_s())
+            ]
         );
         assert_eq!(m.sensitivity.len(), 11);
         assert!(m.estimates.len() >= 10);
@@ -694,7 +706,7 @@ mod tests {
         assert!((nominal.vehicle.glow_kg() - changed.vehicle.glow_kg() - 100.0).abs() < 1e-9);
         assert_eq!(
             changed.flight.clock_ignition_s()[3],
-            Some(500.5554670277255 + 5.0)
+            Some(stage4_ignition_in_file_s() + 5.0)
         );
         // A change that breaks a rule is caught by the same checks as a file.
         doc.apply(

@@ -68,6 +68,11 @@ impl ThrustShape {
         })
     }
 
+    /// The burn fractions of the shape's nodes, where the thrust's slope jumps.
+    pub fn knots_tau(&self) -> &[f64] {
+        &self.tau
+    }
+
     fn segment(&self, tau: f64) -> usize {
         super::interval_index(&self.tau, tau)
     }
@@ -248,6 +253,22 @@ impl Propulsion {
         match self {
             Self::Solid(m) => Some(m.burn_time_s),
             Self::None => None,
+        }
+    }
+
+    /// The first corner of the thrust curve (a node of a solid motor's shape) after `t_s`,
+    /// for ignition at `ignition_s`, both absolute, s; infinite if none. Computed as
+    /// `ignition_s + τ·t_b`, so that a step landed on a corner does not find it again.
+    pub fn next_corner_s(&self, ignition_s: f64, t_s: f64) -> f64 {
+        match self {
+            Self::Solid(m) => m
+                .shape
+                .knots_tau()
+                .iter()
+                .map(|tau| ignition_s + tau * m.burn_time_s)
+                .find(|&t| t > t_s)
+                .unwrap_or(f64::INFINITY),
+            Self::None => f64::INFINITY,
         }
     }
 

@@ -221,6 +221,8 @@ fn build_integrator(
     }
     Ok(IntegratorSettings {
         method: i.method,
+        coast_method: i.coast_method.unwrap_or(i.method),
+        method_3dof: i.method_3dof.unwrap_or(i.method),
         step_s: ck.range("integrator.step_s", i.step_s, 1e-6, 10.0)?,
         relative_tolerance: ck.range(
             "integrator.relative_tolerance",
