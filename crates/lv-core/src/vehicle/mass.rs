@@ -58,23 +58,35 @@ impl MassProperties {
     /// I_P = I_cg + m (|d|² E − d dᵀ), d = cg − P.
     pub fn inertia_about(&self, point_body_m: &Vector3) -> Matrix3 {
         let d = self.cg_body_m - point_body_m;
-        self.inertia_cg_kg_m2
-            + self.mass_kg * (d.norm_squared() * Matrix3::identity() - d * d.transpose())
+        let d2 = d.norm_squared();
+        // Element by element: I + m (d² δᵢⱼ − dᵢ dⱼ), the off-diagonal δ term kept as
+        // d²·0 so that every bit is the matrix expression's.
+        Matrix3::from_fn(|i, j| {
+            let delta = if i == j { 1.0 } else { 0.0 };
+            self.inertia_cg_kg_m2[(i, j)] + self.mass_kg * (d2 * delta - d[i] * d[j])
+        })
     }
 
     /// The rigid combination of several bodies: total mass, mass-weighted centre, and the
     /// inertia of all about that centre. Zero-mass parts contribute nothing.
     /// Takes a slice and allocates nothing: it runs at every integrator step.
     pub fn combine(parts: &[MassProperties]) -> Self {
-        let parts = || parts.iter().filter(|p| p.mass_kg > 0.0);
-        let mass_kg: f64 = parts().map(|p| p.mass_kg).sum();
+        // Written as loops (the same sums in the same order as folds over the parts):
+        // this runs twice in every 6DOF derivative.
+        let mut mass_kg = -0.0;
+        let mut moment = Vector3::zeros();
+        for p in parts.iter().filter(|p| p.mass_kg > 0.0) {
+            mass_kg += p.mass_kg;
+            moment += p.mass_kg * p.cg_body_m;
+        }
         if mass_kg <= 0.0 {
             return Self::zero();
         }
-        let cg_body_m =
-            parts().fold(Vector3::zeros(), |acc, p| acc + p.mass_kg * p.cg_body_m) / mass_kg;
-        let inertia_cg_kg_m2 =
-            parts().fold(Matrix3::zeros(), |acc, p| acc + p.inertia_about(&cg_body_m));
+        let cg_body_m = moment / mass_kg;
+        let mut inertia_cg_kg_m2 = Matrix3::zeros();
+        for p in parts.iter().filter(|p| p.mass_kg > 0.0) {
+            inertia_cg_kg_m2 += p.inertia_about(&cg_body_m);
+        }
         Self {
             mass_kg,
             cg_body_m,

@@ -32,5 +32,8 @@ pub(crate) fn first_non_increasing(xs: &[f64]) -> Option<usize> {
 /// increasing axis of two or more nodes, clamped to the first and last intervals.
 pub(crate) fn interval_index(axis: &[f64], x: f64) -> usize {
     let n = axis.len();
-    axis[1..n - 1].partition_point(|&a| x >= a)
+    // The count of interior nodes at or below `x`, which on an increasing axis is the
+    // binary search's partition point: counted without branches (the tables' axes have a
+    // few dozen nodes, and a search's mispredicted branches cost more than the compares).
+    axis[1..n - 1].iter().map(|&a| usize::from(x >= a)).sum()
 }
