@@ -18,7 +18,7 @@ use crate::frames::{
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::OdeSystem;
 use crate::model::Mission;
-use crate::vehicle::{MassProperties, StageMassModel};
+use crate::vehicle::MassProperties;
 use nalgebra::SVector;
 
 /// Length of the state vector.
@@ -300,18 +300,7 @@ fn stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
             let remaining = stage.propulsion.propellant_mass_kg()
                 - stage.propulsion.propellant_burned_kg(since.max(0.0));
             match ctx.dof {
-                Dof::Six => match &stage.mass_model {
-                    // The stage's inert shell and its grain combined with the rest at once
-                    // (not the stage first, then the stack: one combination less).
-                    StageMassModel::Geometry { inert, grain } => MassProperties::combine(&[
-                        ctx.fixed_mass,
-                        *inert,
-                        grain.properties(remaining),
-                    ]),
-                    _ => {
-                        MassProperties::combine(&[ctx.fixed_mass, stage.mass_properties(remaining)])
-                    }
-                },
+                Dof::Six => stage.mass_properties_with(&ctx.fixed_mass, remaining),
                 Dof::Three => MassProperties {
                     mass_kg: ctx.fixed_mass.mass_kg + stage.inert_mass_kg() + remaining,
                     ..ctx.fixed_mass

@@ -595,6 +595,9 @@ impl<'m> Simulation<'m> {
         self.rows.push(self.row_with(current.aux));
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
+        // The dense-output rows of one adaptive step (a buffer kept across steps: no
+        // allocation per step).
+        let mut inside: Vec<FlightPoint> = Vec::new();
         while self.status.is_none() {
             if steps >= max_steps {
                 self.status = Some(FlightStatus::Diverged {
@@ -711,7 +714,7 @@ impl<'m> Simulation<'m> {
                 Some((_, t_event)) if t_event < step_end_s => t_event,
                 _ => lands_on.unwrap_or(step_end_s),
             };
-            let mut inside = Vec::new();
+            inside.clear();
             while adaptive && next_output < t_end_s {
                 inside.push(dense_point(&ctx, &step, next_output)?);
                 outputs_done += 1;
@@ -728,7 +731,7 @@ impl<'m> Simulation<'m> {
             if end.y.iter().any(|v| !v.is_finite()) {
                 return Err(FlightError::NonFinite { t_s: end.t_s });
             }
-            for p in inside {
+            for p in inside.drain(..) {
                 self.track_extremes(&p.aux, false);
                 self.rows.push(self.row_at(p.t_s, &p.y, p.aux));
             }

@@ -423,11 +423,7 @@ pub fn step_fixed<S, const N: usize>(
 where
     S: OdeSystem<N>,
 {
-    match method {
-        // Straight to RK4's step: no error estimate to unpack, the step moved once.
-        Method::Rk4 => rk4_attempt(system, start, h_s),
-        Method::DormandPrince54 => Ok(tableau_attempt(system, method, start, h_s)?.0),
-    }
+    Ok(attempt(system, method, start, h_s)?.0)
 }
 
 /// Tolerances and limits of the adaptive step.

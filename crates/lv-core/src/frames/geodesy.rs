@@ -76,20 +76,18 @@ pub fn altitude_and_ned(r_ecef: &Vector3) -> (f64, Matrix3) {
     (i.alt_m, i.dcm_ned_from_ecef())
 }
 
-/// Bowring's inversion up to the angles: the height, and the sines and cosines of the
-/// latitude and longitude.
+/// Bowring's inversion up to the angles: the height, each angle as the pair its arc
+/// tangent takes, and their sines and cosines.
 struct Inversion {
     alt_m: f64,
-    /// On the polar axis: ±90°, longitude 0.
-    polar_lat_rad: Option<f64>,
-    /// Latitude: atan2(lat_num, lat_den); its sine and cosine.
+    /// Latitude: atan2(lat_num, lat_den).
     lat_num: f64,
     lat_den: f64,
+    /// Longitude: atan2(lon_num, lon_den).
+    lon_num: f64,
+    lon_den: f64,
     s_lat: f64,
     c_lat: f64,
-    /// Longitude: atan2(y, x); its sine and cosine.
-    x: f64,
-    y: f64,
     s_lon: f64,
     c_lon: f64,
 }
@@ -99,21 +97,17 @@ impl Inversion {
         let (x, y, z) = (r_ecef.x, r_ecef.y, r_ecef.z);
         let p = (x * x + y * y).sqrt();
         if p < 1e-9 {
-            // On the polar axis: latitude ±90°, height above the pole.
-            let (lat_rad, s_lat) = if z >= 0.0 {
-                (std::f64::consts::FRAC_PI_2, 1.0)
-            } else {
-                (-std::f64::consts::FRAC_PI_2, -1.0)
-            };
+            // On the polar axis: latitude ±90° (atan2(±1, 0) is ±π/2 exactly), longitude 0,
+            // height above the pole.
+            let s_lat = if z >= 0.0 { 1.0 } else { -1.0 };
             return Self {
                 alt_m: z.abs() - B_M,
-                polar_lat_rad: Some(lat_rad),
                 lat_num: s_lat,
                 lat_den: 0.0,
+                lon_num: 0.0,
+                lon_den: 1.0,
                 s_lat,
                 c_lat: 0.0,
-                x,
-                y,
                 s_lon: 0.0,
                 c_lon: 1.0,
             };
@@ -132,28 +126,23 @@ impl Inversion {
         let inv_p = 1.0 / p;
         Self {
             alt_m: p * c_lat + z * s_lat - A_M * (1.0 - E2 * s_lat * s_lat).sqrt(),
-            polar_lat_rad: None,
             lat_num,
             lat_den,
+            lon_num: y,
+            lon_den: x,
             s_lat,
             c_lat,
-            x,
-            y,
             s_lon: y * inv_p,
             c_lon: x * inv_p,
         }
     }
 
     fn lat_rad(&self) -> f64 {
-        self.polar_lat_rad
-            .unwrap_or_else(|| self.lat_num.atan2(self.lat_den))
+        self.lat_num.atan2(self.lat_den)
     }
 
     fn lon_rad(&self) -> f64 {
-        match self.polar_lat_rad {
-            Some(_) => 0.0,
-            None => self.y.atan2(self.x),
-        }
+        self.lon_num.atan2(self.lon_den)
     }
 
     fn dcm_ned_from_ecef(&self) -> Matrix3 {

@@ -53,6 +53,23 @@ impl Stage {
         self.gross_mass_kg - self.propulsion.propellant_mass_kg()
     }
 
+    /// Mass properties of this stage with `propellant_remaining_kg` on board together with
+    /// `rest` (everything else attached): for the geometry model its inert shell, its grain
+    /// and the rest combined at once, one combination rather than two (the 6DOF stack at
+    /// every derivative).
+    pub fn mass_properties_with(
+        &self,
+        rest: &MassProperties,
+        propellant_remaining_kg: f64,
+    ) -> MassProperties {
+        match &self.mass_model {
+            StageMassModel::Geometry { inert, grain } => {
+                MassProperties::combine(&[*rest, *inert, grain.properties(propellant_remaining_kg)])
+            }
+            _ => MassProperties::combine(&[*rest, self.mass_properties(propellant_remaining_kg)]),
+        }
+    }
+
     /// Mass properties with `propellant_remaining_kg` on board.
     pub fn mass_properties(&self, propellant_remaining_kg: f64) -> MassProperties {
         match &self.mass_model {
