@@ -16,8 +16,9 @@ fn environment(c: &mut Criterion) {
     });
     let g = GravityModel::wgs84_j2();
     let r = Vector3::new(-2_500_000.0, -4_500_000.0, 3_600_000.0);
+    let down = -r.normalize();
     c.bench_function("j2 gravity", |b| {
-        b.iter(|| g.acceleration_ecef(black_box(&r)).unwrap())
+        b.iter(|| g.acceleration_ecef(black_box(&r), &down).unwrap())
     });
     let p = geodetic_to_ecef(&Geodetic::from_degrees(34.6, -120.6, 741_300.0));
     c.bench_function("ecef to geodetic", |b| {

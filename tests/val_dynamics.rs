@@ -81,7 +81,9 @@ fn orbit_state(m: &Mission) -> StateVector {
 fn jacobi(m: &Mission, x: &StateVector) -> f64 {
     let s = RigidBodyState::unpack(x);
     let w = m.earth_rotation.omega_ecef();
-    0.5 * s.v_ecef.norm_squared() + m.gravity.potential_j_kg(&s.r_ecef)
+    0.5 * s.v_ecef.norm_squared()
+        + m.gravity
+            .potential_j_kg(&s.r_ecef, m.shape.altitude_and_ned(&s.r_ecef).0)
         - 0.5 * w.cross(&s.r_ecef).norm_squared()
 }
 

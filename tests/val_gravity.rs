@@ -4,6 +4,16 @@
 use lv_core::environment::GravityModel;
 use lv_core::frames::{geodetic_to_ecef, wgs84, Geodetic, Vector3};
 
+/// The acceleration of a field model (the local down is the uniform model's alone).
+fn accel(model: &GravityModel, r: &Vector3) -> Vector3 {
+    model.acceleration_ecef(r, &-r.normalize()).unwrap()
+}
+
+/// The potential of a field model (the height is the uniform model's alone).
+fn potential(model: &GravityModel, r: &Vector3) -> f64 {
+    model.potential_j_kg(r, f64::NAN)
+}
+
 fn sample_points() -> Vec<Vector3> {
     let mut v = Vec::new();
     for lat in [-90.0, -62.0, -35.0, 0.0, 1.0, 34.576, 60.0, 89.0, 90.0] {
@@ -23,7 +33,7 @@ fn numerical_gradient(model: &GravityModel, r: &Vector3, h: f64) -> Vector3 {
     for k in 0..3 {
         let mut dr = Vector3::zeros();
         dr[k] = h;
-        g[k] = -(model.potential_j_kg(&(r + dr)) - model.potential_j_kg(&(r - dr))) / (2.0 * h);
+        g[k] = -(potential(model, &(r + dr)) - potential(model, &(r - dr))) / (2.0 * h);
     }
     g
 }
@@ -33,7 +43,7 @@ fn val_j2_acceleration_is_the_gradient_of_the_j2_potential() {
     let model = GravityModel::wgs84_j2();
     let mut worst = 0.0_f64;
     for r in sample_points() {
-        let g = model.acceleration_ecef(&r).unwrap();
+        let g = accel(&model, &r);
         let g_num = numerical_gradient(&model, &r, 1.0);
         let err = (g - g_num).norm() / g.norm();
         assert!(err < 1e-7, "at {r:?}: {g:?} vs {g_num:?} ({err:e})");
@@ -51,7 +61,7 @@ fn val_j2_perturbation_alone_is_the_gradient_of_its_potential() {
         mu_m3_s2: wgs84::GM_M3_S2,
     };
     for r in sample_points() {
-        let dg = j2.acceleration_ecef(&r).unwrap() - pm.acceleration_ecef(&r).unwrap();
+        let dg = accel(&j2, &r) - accel(&pm, &r);
         // A 100 m step keeps round-off (~1e-10 m/s²) well below 1e-7 of the J2 part
         // (≥ 4e-3 m/s² here), with truncation ~ (100 m / 6.4e6 m)² ≈ 2e-10.
         let dg_num = numerical_gradient(&j2, &r, 100.0) - numerical_gradient(&pm, &r, 100.0);
@@ -71,10 +81,10 @@ fn val_j2_reduces_to_point_mass_when_j2_is_zero() {
         mu_m3_s2: wgs84::GM_M3_S2,
     };
     for r in sample_points() {
-        let a = j2_zero.acceleration_ecef(&r).unwrap();
-        let b = pm.acceleration_ecef(&r).unwrap();
+        let a = accel(&j2_zero, &r);
+        let b = accel(&pm, &r);
         assert!((a - b).norm() <= 1e-15 * b.norm(), "at {r:?}");
-        assert_eq!(j2_zero.potential_j_kg(&r), pm.potential_j_kg(&r));
+        assert_eq!(potential(&j2_zero, &r), potential(&pm, &r));
     }
 }
 
@@ -83,16 +93,10 @@ fn val_j2_surface_gravity_is_the_known_magnitude() {
     // Gravitation (no centrifugal term) of the J2 field: GM/a² (1 + 3/2 J2) at the equator,
     // GM/b² (1 − 3 J2 (a/b)²) at the pole (the zonal expansion's exact values there).
     let model = GravityModel::wgs84_j2();
-    let g_eq = model
-        .acceleration_ecef(&Vector3::new(wgs84::A_M, 0.0, 0.0))
-        .unwrap()
-        .norm();
+    let g_eq = accel(&model, &Vector3::new(wgs84::A_M, 0.0, 0.0)).norm();
     let expect_eq = wgs84::GM_M3_S2 / wgs84::A_M.powi(2) * (1.0 + 1.5 * wgs84::J2_EGM2008);
     assert!((g_eq - expect_eq).abs() < 1e-12);
-    let g_pole = model
-        .acceleration_ecef(&Vector3::new(0.0, 0.0, wgs84::B_M))
-        .unwrap()
-        .norm();
+    let g_pole = accel(&model, &Vector3::new(0.0, 0.0, wgs84::B_M)).norm();
     let ab2 = (wgs84::A_M / wgs84::B_M).powi(2);
     let expect_pole = wgs84::GM_M3_S2 / wgs84::B_M.powi(2) * (1.0 - 3.0 * wgs84::J2_EGM2008 * ab2);
     assert!((g_pole - expect_pole).abs() < 1e-12);

@@ -5,7 +5,7 @@
 
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
-use lv_core::frames::Vector3;
+use lv_core::frames::{wgs84, Vector3};
 use lv_core::mission::{IgnitionRule, MissionDocument};
 use lv_core::orbit::{time_since_apoapsis_s, OrbitalElements};
 use lv_core::params::{KeyPath, NamedParam, Parameter};
@@ -84,7 +84,8 @@ fn coast_apogee_alt_m(f: &Flight) -> f64 {
     let t = event_time(f, "stage3_burnout");
     let row = f.rows.iter().find(|r| r.t_s == t).unwrap();
     let mu = lv_core::frames::wgs84::GM_M3_S2;
-    OrbitalElements::from_state(&row.state.r_ecef, &row.v_inertial_ecef, mu).apogee_altitude_m()
+    OrbitalElements::from_state(&row.state.r_ecef, &row.v_inertial_ecef, mu, wgs84::A_M)
+        .apogee_altitude_m()
 }
 
 #[test]

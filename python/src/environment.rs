@@ -112,8 +112,10 @@ pub fn gravity_ecef<'py>(
     let model = GravityModel::wgs84_j2();
     let mut out = Array2::<f64>::zeros((r.nrows(), 3));
     for k in 0..r.nrows() {
+        let r_k = Vector3::new(r[(k, 0)], r[(k, 1)], r[(k, 2)]);
+        // The local down is the uniform model's alone; this field does not use it.
         let g = model
-            .acceleration_ecef(&Vector3::new(r[(k, 0)], r[(k, 1)], r[(k, 2)]))
+            .acceleration_ecef(&r_k, &Vector3::zeros())
             .map_err(lvs_error)?;
         for j in 0..3 {
             out[(k, j)] = g[j];

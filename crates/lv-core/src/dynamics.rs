@@ -12,8 +12,7 @@ use crate::control::{attitude_error_body, effector_command};
 use crate::environment::{dynamic_pressure_pa, mach_number};
 use crate::error::FlightError;
 use crate::frames::{
-    altitude_and_ned, angle_of_attack_rad, dcm_from_quat, sideslip_rad, Matrix3, Quaternion,
-    Vector3,
+    angle_of_attack_rad, dcm_from_quat, sideslip_rad, Matrix3, Quaternion, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::OdeSystem;
@@ -357,7 +356,7 @@ fn evaluate(
         Dof::Six => Some(RigidBodyState::unpack(x)),
         Dof::Three => None,
     };
-    let (alt_geodetic_m, c_ned_ecef) = altitude_and_ned(&r_ecef);
+    let (alt_geodetic_m, c_ned_ecef) = m.shape.altitude_and_ned(&r_ecef);
     let air = m
         .atmosphere
         .state_at(alt_geodetic_m)
@@ -381,7 +380,7 @@ fn evaluate(
     };
     let g = m
         .gravity
-        .acceleration_ecef(&r_ecef)
+        .acceleration_ecef(&r_ecef, &c_ned_ecef.row(2).transpose())
         .map_err(|e| FlightError::Environment { t_s, source: e })?;
     let weight_n = mass.mass_kg * g.norm();
 

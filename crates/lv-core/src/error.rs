@@ -12,6 +12,15 @@ pub enum EnvironmentError {
         /// The requested geometric altitude, m.
         alt_m: f64,
     },
+    /// A tabulated atmosphere starts at its first row; below it lvs refuses rather than
+    /// extrapolating.
+    #[error("altitude {alt_m} m is below the atmosphere table's first row at {bottom_m} m")]
+    AltitudeBelowTable {
+        /// The requested altitude, m.
+        alt_m: f64,
+        /// The table's first altitude, m.
+        bottom_m: f64,
+    },
     /// A NaN or infinite input.
     #[error("{quantity} is not a finite number (got {value})")]
     NonFinite {

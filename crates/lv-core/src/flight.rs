@@ -13,9 +13,8 @@ use crate::dynamics::{
 };
 use crate::error::FlightError;
 use crate::frames::{
-    dcm_from_quat, dcm_ned_from_ecef, ecef_to_geodetic, euler321_from_quat, flight_path_angle_rad,
-    geodetic_to_ecef, heading_rad, quat_from_dcm, quat_from_euler321, total_angle_of_attack_rad,
-    transport_rate_ned_rad_s, Euler321, Geodetic, Vector3,
+    dcm_from_quat, euler321_from_quat, flight_path_angle_rad, heading_rad, quat_from_dcm,
+    quat_from_euler321, total_angle_of_attack_rad, Euler321, Geodetic, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode, GuidancePhase};
 use crate::integrate::{
@@ -534,13 +533,13 @@ impl<'m> Simulation<'m> {
         ]
     }
 
-    /// Gravitational parameter of the two-body orbit used for orbital quantities, m³/s².
+    /// Gravitational parameter of the two-body orbit used for orbital quantities, m³/s²:
+    /// the gravity model's, else (no gravity, uniform gravity) WGS-84's.
     fn mu_m3_s2(&self) -> f64 {
-        match self.mission.gravity {
-            crate::environment::GravityModel::PointMass { mu_m3_s2 }
-            | crate::environment::GravityModel::J2 { mu_m3_s2, .. } => mu_m3_s2,
-            crate::environment::GravityModel::None => crate::frames::wgs84::GM_M3_S2,
-        }
+        self.mission
+            .gravity
+            .mu_m3_s2()
+            .unwrap_or(crate::frames::wgs84::GM_M3_S2)
     }
 
     /// Time since the osculating apogee and the period, s (see
@@ -938,16 +937,27 @@ impl<'m> Simulation<'m> {
     }
 
     fn insert(&mut self) {
+        let shape = self.mission.shape;
+        if !shape.has_orbits() {
+            // Over a plane there is no orbit to insert into: the flight goes on to its
+            // impact or its end time.
+            return;
+        }
         let s = RigidBodyState::unpack(&self.x);
         let (r_eci, v_eci) = self
             .mission
             .earth_rotation
             .ecef_to_eci(self.t_s, &s.r_ecef, &s.v_ecef);
-        let elements = OrbitalElements::from_state(&r_eci, &v_eci, self.mu_m3_s2());
+        let elements = OrbitalElements::from_state(
+            &r_eci,
+            &v_eci,
+            self.mu_m3_s2(),
+            shape.equatorial_radius_m(),
+        );
         self.insertion = Some(Insertion {
             t_s: self.t_s,
-            alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
-            radial_alt_m: s.r_ecef.norm() - crate::frames::wgs84::A_M,
+            alt_geodetic_m: shape.ecef_to_geodetic(&s.r_ecef).alt_m,
+            radial_alt_m: s.r_ecef.norm() - shape.equatorial_radius_m(),
             v_inertial_mps: v_eci.norm(),
             gamma_inertial_rad: (r_eci.dot(&v_eci) / (r_eci.norm() * v_eci.norm()))
                 .clamp(-1.0, 1.0)
@@ -988,7 +998,7 @@ impl<'m> Simulation<'m> {
             t_s,
             phase: self.mode.phase(),
             stage: StageNumber::of_index(self.bottom),
-            geodetic: ecef_to_geodetic(&s.r_ecef),
+            geodetic: self.mission.shape.ecef_to_geodetic(&s.r_ecef),
             state: s,
             diagnostics: d,
             v_inertial_ecef,
@@ -1006,7 +1016,7 @@ impl<'m> Simulation<'m> {
         self.events.push(FlightEvent {
             kind,
             t_s: self.t_s,
-            alt_geodetic_m: ecef_to_geodetic(&s.r_ecef).alt_m,
+            alt_geodetic_m: self.mission.shape.ecef_to_geodetic(&s.r_ecef).alt_m,
             v_rel_mps: s.v_ecef.norm(),
             v_inertial_mps: self.v_inertial_ecef(&s).norm(),
         });
@@ -1033,7 +1043,8 @@ impl<'m> Simulation<'m> {
 /// turning with the Earth; or the mission's initial state at the launch point.
 fn initial_state(mission: &Mission) -> RigidBodyState {
     let site = &mission.launch_site;
-    let c_ned_ecef = dcm_ned_from_ecef(site.lat_rad, site.lon_rad);
+    let shape = mission.shape;
+    let c_ned_ecef = shape.dcm_ned_from_ecef(site.lat_rad, site.lon_rad);
     let q_ned_ecef = quat_from_dcm(&c_ned_ecef);
     let omega_ecef = mission.earth_rotation.omega_ecef();
     let (v_ned, euler) = match &mission.flight.initial_state {
@@ -1057,13 +1068,13 @@ fn initial_state(mission: &Mission) -> RigidBodyState {
             // ω_body/i = ω_body/ned + ω_ned/ecef + ω_ecef/i, all in body axes.
             BodyRateFrame::Ned => {
                 i.w_body_rad_s
-                    + dcm_from_quat(&q_body_ned) * transport_rate_ned_rad_s(site, &v_ned)
+                    + dcm_from_quat(&q_body_ned) * shape.transport_rate_ned_rad_s(site, &v_ned)
                     + c_body_ecef * omega_ecef
             }
         },
     };
     RigidBodyState {
-        r_ecef: geodetic_to_ecef(site),
+        r_ecef: shape.geodetic_to_ecef(site),
         v_ecef: c_ned_ecef.transpose() * v_ned,
         q_body_from_ecef: q0,
         w_body_rad_s,

@@ -4,7 +4,7 @@
 //! these types from it, so that a [`Mission`] cannot be invalid.
 
 use crate::environment::{AtmosphereModel, GravityModel, WindModel};
-use crate::frames::{wgs84, EarthRotation, Epoch, Geodetic, Vector3};
+use crate::frames::{EarthRotation, Epoch, Geodetic, PlanetShape, Vector3};
 use crate::params::{Dispersion, Parameter};
 use crate::vehicle::numbered;
 use crate::vehicle::Vehicle;
@@ -38,12 +38,14 @@ pub enum IntegratorMethod {
 
 /// The target orbit and its accuracy band.
 ///
-/// Orbit altitudes are measured above the WGS-84 equatorial radius, as launch providers
-/// quote them: `mean_altitude_m` is the semi-major axis less that radius, so a circular
-/// target's is its radius less the equatorial radius (a geodetic altitude would vary by
-/// kilometres around a polar orbit).
+/// Orbit altitudes are measured above the planet's equatorial radius (WGS-84's by
+/// default), as launch providers quote them: `mean_altitude_m` is the semi-major axis less
+/// that radius, so a circular target's is its radius less the equatorial radius (a
+/// geodetic altitude would vary by kilometres around a polar orbit).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
+    /// The radius altitudes are above, m.
+    pub reference_radius_m: f64,
     /// Mean altitude a − R_eq, m.
     pub mean_altitude_m: f64,
     /// Inertial velocity at insertion, m/s.
@@ -61,17 +63,17 @@ pub struct Target {
 impl Target {
     /// Semi-major axis, m.
     pub fn semi_major_axis_m(&self) -> f64 {
-        self.mean_altitude_m + wgs84::A_M
+        self.mean_altitude_m + self.reference_radius_m
     }
 
     /// Perigee altitude above the equatorial radius, m.
     pub fn perigee_altitude_m(&self) -> f64 {
-        self.semi_major_axis_m() * (1.0 - self.eccentricity) - wgs84::A_M
+        self.semi_major_axis_m() * (1.0 - self.eccentricity) - self.reference_radius_m
     }
 
     /// Apogee altitude above the equatorial radius, m.
     pub fn apogee_altitude_m(&self) -> f64 {
-        self.semi_major_axis_m() * (1.0 + self.eccentricity) - wgs84::A_M
+        self.semi_major_axis_m() * (1.0 + self.eccentricity) - self.reference_radius_m
     }
 
     /// The verdict on an orbit: within the injection accuracy limits when the flight
@@ -317,7 +319,9 @@ pub struct Mission {
     pub launch_site: Geodetic,
     /// Lift-off epoch (UT1).
     pub epoch: Epoch,
-    /// Earth rotation with the epoch's rotation angle at t = 0.
+    /// The planet's shape: what altitude, latitude and NED mean.
+    pub shape: PlanetShape,
+    /// Earth rotation with the epoch's rotation angle at t = 0 (its rate settable).
     pub earth_rotation: EarthRotation,
     /// Gravity model.
     pub gravity: GravityModel,

@@ -1,6 +1,6 @@
 //! Osculating orbital elements from an inertial state.
 
-use crate::frames::{wgs84, Vector3};
+use crate::frames::Vector3;
 use std::f64::consts::TAU;
 
 /// Classical orbital elements (angles in rad) and derived quantities.
@@ -23,13 +23,21 @@ pub struct OrbitalElements {
     pub perigee_radius_m: f64,
     /// Apogee radius, m (infinite when unbound).
     pub apogee_radius_m: f64,
+    /// The radius the altitudes are above: the planet's equatorial radius, m.
+    pub reference_radius_m: f64,
 }
 
 impl OrbitalElements {
     /// Elements of the ECI state (`r_eci` m, `v_eci` m/s) about a body of parameter
-    /// `mu_m3_s2`. Circular or equatorial orbits get the usual conventions: zero argument of
-    /// perigee (anomaly from the node) or zero node.
-    pub fn from_state(r_eci: &Vector3, v_eci: &Vector3, mu_m3_s2: f64) -> Self {
+    /// `mu_m3_s2` and equatorial radius `reference_radius_m` (m, what altitudes are above).
+    /// Circular or equatorial orbits get the usual conventions: zero argument of perigee
+    /// (anomaly from the node) or zero node.
+    pub fn from_state(
+        r_eci: &Vector3,
+        v_eci: &Vector3,
+        mu_m3_s2: f64,
+        reference_radius_m: f64,
+    ) -> Self {
         let r = r_eci.norm();
         let v2 = v_eci.norm_squared();
         let h = r_eci.cross(v_eci);
@@ -81,25 +89,26 @@ impl OrbitalElements {
             } else {
                 f64::INFINITY
             },
+            reference_radius_m,
         }
     }
 
-    /// Perigee altitude above the WGS-84 equatorial radius, m.
+    /// Perigee altitude above the equatorial radius, m.
     pub fn perigee_altitude_m(&self) -> f64 {
-        self.perigee_radius_m - wgs84::A_M
+        self.perigee_radius_m - self.reference_radius_m
     }
 
-    /// Apogee altitude above the WGS-84 equatorial radius, m.
+    /// Apogee altitude above the equatorial radius, m.
     pub fn apogee_altitude_m(&self) -> f64 {
-        self.apogee_radius_m - wgs84::A_M
+        self.apogee_radius_m - self.reference_radius_m
     }
 
-    /// Mean altitude: the semi-major axis less the WGS-84 equatorial radius, m (the mean of
+    /// Mean altitude: the semi-major axis less the equatorial radius, m (the mean of
     /// the perigee and apogee altitudes; a circular orbit's altitude as launch providers
     /// quote it). Infinite for an unbound orbit.
     pub fn mean_altitude_m(&self) -> f64 {
         if self.semi_major_axis_m > 0.0 {
-            self.semi_major_axis_m - wgs84::A_M
+            self.semi_major_axis_m - self.reference_radius_m
         } else {
             f64::INFINITY
         }
@@ -138,6 +147,7 @@ pub fn time_since_apoapsis_s(r: &Vector3, v: &Vector3, mu_m3_s2: f64) -> Option<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frames::wgs84;
 
     /// Kepler propagation by hand: E from M by Newton, position and velocity in the
     /// perifocal frame (Vallado, Algorithm 2 with the perifocal formulas of Sec. 2.3).
@@ -187,7 +197,7 @@ mod tests {
         // ω = 53.38°, ν = 92.335°.
         let r = Vector3::new(6_524_834.0, 6_862_875.0, 6_448_296.0);
         let v = Vector3::new(4_901.327, 5_533.756, -1_976.341);
-        let el = OrbitalElements::from_state(&r, &v, 3.986_004_418e14);
+        let el = OrbitalElements::from_state(&r, &v, 3.986_004_418e14, wgs84::A_M);
         assert!(
             (el.semi_major_axis_m / 36_127_343.0 - 1.0).abs() < 1e-5,
             "{el:?}"
@@ -212,6 +222,7 @@ mod tests {
                 v0 * (98.3f64).to_radians().sin(),
             ),
             mu,
+            wgs84::A_M,
         );
         assert!(el.eccentricity < 1e-12);
         assert!((el.inclination_rad.to_degrees() - 98.3).abs() < 1e-9);

@@ -124,6 +124,11 @@ pub fn run(path: Option<&Path>) -> Result<()> {
             t.inclination_tolerance_rad.to_degrees()
         )?;
     }
+    writeln!(
+        out,
+        "planet    {}, turning at {:e} rad/s; gravity {}; atmosphere {}",
+        m.shape, m.earth_rotation.omega_rad_s, m.gravity, m.atmosphere
+    )?;
     if !m.wind.is_calm() {
         writeln!(out, "wind      {}", describe_wind(&m.wind))?;
     }

@@ -176,7 +176,7 @@ pub fn dcm_ned_from_ecef(lat_rad: f64, lon_rad: f64) -> Matrix3 {
 }
 
 /// `dcm_ned_from_ecef` from the sines and cosines of latitude and longitude.
-fn ned_from_sines(s_lat: f64, c_lat: f64, s_lon: f64, c_lon: f64) -> Matrix3 {
+pub(super) fn ned_from_sines(s_lat: f64, c_lat: f64, s_lon: f64, c_lon: f64) -> Matrix3 {
     Matrix3::new(
         -s_lat * c_lon,
         -s_lat * s_lon,

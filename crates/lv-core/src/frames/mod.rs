@@ -7,7 +7,8 @@
 //!   rotation angle (see [`earth_rotation`]): an equatorial frame of date. Precession,
 //!   nutation and polar motion are neglected (they move the axes by less than 1e-6 rad
 //!   over an ascent).
-//! - **NED**: north–east–down at a geodetic point (geodetic normal, not geocentric).
+//! - **NED**: north–east–down at a geodetic point (geodetic normal, not geocentric; on
+//!   the other planet shapes, see [`shape`]).
 //! - **Body**: x forward along the vehicle axis, y right, z down when the vehicle is level.
 //! - **Wind**: x along the air-relative velocity (see [`angles::dcm_wind_from_body`]).
 //!
@@ -32,6 +33,7 @@ pub mod angles;
 pub mod earth_rotation;
 pub mod geodesy;
 pub mod rotation;
+pub mod shape;
 pub mod wgs84;
 
 pub use angles::{
@@ -47,6 +49,7 @@ pub use rotation::{
     dcm_from_euler321, dcm_from_quat, euler321_from_dcm, euler321_from_quat, quat_from_dcm,
     quat_from_euler321, quat_from_x_axis_zero_roll, Euler321,
 };
+pub use shape::PlanetShape;
 
 /// 3-vector of f64 (components in the frame its name states).
 pub type Vector3 = nalgebra::Vector3<f64>;

@@ -92,10 +92,12 @@ pub struct InitialStateConfig {
     pub body_rate_relative_to: BodyRateFrame,
 }
 
-/// `[environment]`: gravity and atmosphere models.
+/// `[environment]`: the planet's shape and rotation, gravity, atmosphere and wind.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentConfig {
+    /// Shape and rotation; WGS-84 turning at its rate when omitted.
+    pub earth: Option<EarthConfig>,
     /// Gravity model.
     #[serde(default)]
     pub gravity: GravityConfig,
@@ -104,6 +106,35 @@ pub struct EnvironmentConfig {
     pub atmosphere: AtmosphereConfig,
     /// Wind; calm when omitted.
     pub wind: Option<WindConfig>,
+}
+
+/// `[environment.earth]`: the planet's shape and rotation rate (see
+/// [`crate::frames::shape`]).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EarthConfig {
+    /// `wgs84` (default), `sphere` or `flat`.
+    #[serde(default)]
+    pub shape: ShapeKind,
+    /// `sphere`: its radius; `flat`: the radius that turns latitude and longitude into
+    /// distances. m; the WGS-84 equatorial radius when omitted.
+    pub radius_m: Option<f64>,
+    /// Rotation rate about the polar axis, rad/s: WGS-84's (7.292115e-5) when omitted, zero
+    /// on a plane (which cannot turn).
+    pub rotation_rad_s: Option<f64>,
+}
+
+/// The planet's shape.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    /// The WGS-84 ellipsoid.
+    #[default]
+    Wgs84,
+    /// A sphere.
+    Sphere,
+    /// A plane.
+    Flat,
 }
 
 /// `[environment.wind]`: the air's velocity relative to the Earth (see
@@ -205,8 +236,9 @@ pub enum TurbulenceKind {
     Dryden,
 }
 
-/// `[environment.gravity]`, selected by `model = "none" | "point_mass" | "j2"`; constants
-/// default to WGS-84 (μ, a) and EGM2008 (J2).
+/// `[environment.gravity]`, selected by `model = "none" | "uniform" | "point_mass" | "j2"`;
+/// constants default to WGS-84 (μ), EGM2008 (J2), the planet's equatorial radius and
+/// standard gravity (uniform).
 ///
 /// Variants without fields are written `Name {}`: serde ignores unknown keys beside the tag
 /// of a unit variant, even with `deny_unknown_fields`, and a struct variant rejects them.
@@ -215,6 +247,11 @@ pub enum TurbulenceKind {
 pub enum GravityConfig {
     /// No gravity.
     None {},
+    /// Uniform, along the local down.
+    Uniform {
+        /// g, m/s² (standard gravity 9.80665 when omitted).
+        g_mps2: Option<f64>,
+    },
     /// Point mass.
     PointMass {
         /// μ, m³/s².
@@ -241,8 +278,8 @@ impl Default for GravityConfig {
     }
 }
 
-/// `[environment.atmosphere]`, selected by `model = "none" | "us1976"` (struct variants,
-/// as [`GravityConfig`], so that unknown keys are rejected).
+/// `[environment.atmosphere]`, selected by `model = "none" | "us1976" | "exponential" |
+/// "table"` (struct variants, as [`GravityConfig`], so that unknown keys are rejected).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AtmosphereConfig {
@@ -250,6 +287,21 @@ pub enum AtmosphereConfig {
     None {},
     /// US Standard Atmosphere 1976.
     Us1976 {},
+    /// Isothermal exponential.
+    Exponential {
+        /// Density at zero altitude, kg/m³.
+        density_sea_level_kg_m3: f64,
+        /// Scale height, m.
+        scale_height_m: f64,
+        /// Pressure at zero altitude, Pa (101325 when omitted).
+        pressure_sea_level_pa: Option<f64>,
+    },
+    /// A CSV table (see [`crate::environment::atmosphere::parse_atmosphere_csv`]), relative
+    /// to the mission file.
+    Table {
+        /// The table's file.
+        csv: String,
+    },
 }
 
 impl Default for AtmosphereConfig {

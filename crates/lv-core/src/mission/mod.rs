@@ -527,7 +527,7 @@ impl Mission {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::environment::AtmosphereModel;
+    use crate::environment::{AtmosphereModel, GravityModel};
     use crate::params::NamedParam;
 
     /// The stage-4 ignition time the embedded file holds, s (what `lvs target` wrote), read
@@ -702,6 +702,7 @@ mod tests {
         // A 620 x 670 km target (mean altitude 645 km) with the paper's accuracy.
         let a = crate::frames::wgs84::A_M;
         let t = Target {
+            reference_radius_m: a,
             mean_altitude_m: 645e3,
             velocity_mps: 7500.0,
             inclination_rad: 98.0_f64.to_radians(),
@@ -753,6 +754,66 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.key_path.starts_with("estimates."), "{e}");
+    }
+
+    #[test]
+    fn planet_keys_are_checked_with_their_key_paths() {
+        let with_earth = |earth: &str| {
+            build_with(
+                "[environment.atmosphere]",
+                &format!("[environment.earth]\n{earth}\n[environment.atmosphere]"),
+            )
+        };
+        let m =
+            with_earth("shape = \"sphere\"\nradius_m = 6371000.0\nrotation_rad_s = 0.0").unwrap();
+        assert_eq!(
+            m.shape,
+            crate::frames::PlanetShape::Sphere {
+                radius_m: 6_371_000.0
+            }
+        );
+        assert_eq!(m.earth_rotation.omega_rad_s, 0.0);
+        // The J2 field's radius and the orbit altitudes follow the sphere's.
+        assert!(matches!(m.gravity, GravityModel::J2 { radius_m, .. } if radius_m == 6_371_000.0));
+        assert_eq!(m.target.unwrap().reference_radius_m, 6_371_000.0);
+        let e = with_earth("shape = \"sphere\"\nradius_m = -1.0").unwrap_err();
+        assert_eq!(e.key_path, "environment.earth.radius_m", "{e}");
+        let e = with_earth("shape = \"wgs84\"\nradius_m = 6371000.0").unwrap_err();
+        assert_eq!(e.key_path, "environment.earth.radius_m", "{e}");
+        let e = with_earth("shape = \"oblate\"").unwrap_err();
+        assert!(e.key_path.starts_with("environment.earth"), "{e}");
+        let e = with_earth("shape = \"flat\"\nrotation_rad_s = 7e-5").unwrap_err();
+        assert_eq!(e.key_path, "environment.earth.rotation_rad_s", "{e}");
+        // A plane has no centre (J2 is the mission's gravity) and no orbits.
+        let e = with_earth("shape = \"flat\"").unwrap_err();
+        assert_eq!(e.key_path, "environment.gravity.model", "{e}");
+        let text = DEFAULT_MISSION_TOML
+            .replacen(
+                "[environment.atmosphere]",
+                "[environment.earth]\nshape = \"flat\"\n[environment.atmosphere]",
+                1,
+            )
+            .replacen("model = \"j2\"", "model = \"uniform\"", 1);
+        let e = Mission::from_toml_str(&text, "x.toml", FileSource::Embedded).unwrap_err();
+        assert_eq!(e.key_path, "target", "{e}");
+        let e = build_with(
+            "model = \"us1976\"",
+            "model = \"exponential\"\nscale_height_m = 7200.0",
+        )
+        .unwrap_err();
+        assert!(e.reason.contains("density_sea_level_kg_m3"), "{e}");
+        let e = build_with(
+            "model = \"us1976\"",
+            "model = \"exponential\"\nscale_height_m = 0.0\ndensity_sea_level_kg_m3 = 1.2",
+        )
+        .unwrap_err();
+        assert_eq!(e.key_path, "environment.atmosphere.scale_height_m", "{e}");
+        let e = build_with(
+            "model = \"us1976\"",
+            "model = \"table\"\ncsv = \"none.csv\"",
+        )
+        .unwrap_err();
+        assert_eq!(e.key_path, "environment.atmosphere.csv", "{e}");
     }
 
     #[test]

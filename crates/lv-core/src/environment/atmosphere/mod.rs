@@ -1,6 +1,9 @@
-//! Atmosphere models: none (vacuum) or the US Standard Atmosphere 1976 to 1000 km, with
-//! the Mach number and dynamic pressure helpers of the paper's Eqs. 7 and 9.
+//! Atmosphere models: none (vacuum), the US Standard Atmosphere 1976 to 1000 km, an
+//! exponential atmosphere, or a table; with the Mach number and dynamic pressure helpers of
+//! the paper's Eqs. 7 and 9.
 
+mod exponential;
+mod table;
 mod us1976;
 mod us1976_constants;
 // Its integration runs in build.rs and again in a test; at run time only the temperature
@@ -9,9 +12,12 @@ mod us1976_constants;
 mod us1976_diffusion;
 mod us1976_upper;
 
+pub use exponential::ExponentialAtmosphere;
+pub use table::{parse_atmosphere_csv, AtmosphereTable};
 pub use us1976::{geopotential_altitude_m, MIN_ALTITUDE_M, UPPER_MODEL_TOP_M};
 
 use crate::error::EnvironmentError;
+use std::sync::Arc;
 
 /// The state of the air at one altitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,20 +43,25 @@ impl AtmosphereState {
 }
 
 /// An atmosphere model, chosen in the mission file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum AtmosphereModel {
     /// No atmosphere (vacuum), for verification runs.
     None,
     /// US Standard Atmosphere 1976 (NOAA-S/T 76-1562), −5 km to 1000 km geometric
     /// altitude; above 1000 km pressure and density decay with their 1000 km scale heights.
     UsStandard1976,
+    /// Isothermal exponential density and pressure.
+    Exponential(ExponentialAtmosphere),
+    /// A table against altitude.
+    Table(Arc<AtmosphereTable>),
 }
 
 impl AtmosphereModel {
     /// The air at geometric altitude `alt_m` (m above mean sea level; lvs passes the
-    /// height above the WGS-84 ellipsoid).
+    /// height above the planet's surface: the WGS-84 ellipsoid by default).
     ///
-    /// Errors below −5 km for the 1976 standard, and for a non-finite altitude.
+    /// Errors below −5 km for the 1976 standard, below a table's first row, and for a
+    /// non-finite altitude.
     pub fn state_at(&self, alt_m: f64) -> Result<AtmosphereState, EnvironmentError> {
         if !alt_m.is_finite() {
             return Err(EnvironmentError::NonFinite {
@@ -61,6 +72,29 @@ impl AtmosphereModel {
         match self {
             Self::None => Ok(AtmosphereState::VACUUM),
             Self::UsStandard1976 => us1976::state_at(alt_m),
+            Self::Exponential(e) => Ok(e.state_at(alt_m)),
+            Self::Table(t) => t.state_at(alt_m),
+        }
+    }
+}
+
+impl std::fmt::Display for AtmosphereModel {
+    /// One line for `lvs check`: the model and its constants.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::None => f.write_str("none (vacuum)"),
+            Self::UsStandard1976 => f.write_str("US Standard Atmosphere 1976"),
+            Self::Exponential(e) => write!(
+                f,
+                "exponential, rho0 = {} kg/m^3, p0 = {} Pa, scale height {} m",
+                e.density_sea_level_kg_m3, e.pressure_sea_level_pa, e.scale_height_m
+            ),
+            Self::Table(t) => write!(
+                f,
+                "table from {} m to {} m, decaying above",
+                t.bottom_m(),
+                t.top_m()
+            ),
         }
     }
 }

@@ -12,6 +12,7 @@ pub(super) fn build_flight(
     f: &FlightConfig,
     initial: Option<&InitialStateConfig>,
     vehicle: &Vehicle,
+    gravity: &crate::environment::GravityModel,
 ) -> Result<FlightPlan, MissionError> {
     // A launch from the pad needs an azimuth and a pitch-over; a flight from an initial
     // state may have neither.
@@ -113,6 +114,12 @@ pub(super) fn build_flight(
                 }
             }
             IgnitionTrigger::Apogee => {
+                if gravity.mu_m3_s2().is_none() {
+                    return Err(ck.err(
+                        &format!("{key}.trigger"),
+                        "the apogee trigger predicts the apogee from the two-body orbit: it needs point_mass or j2 gravity",
+                    ));
+                }
                 let o = ig.apogee_offset_s.ok_or_else(|| {
                     ck.err(
                         &format!("{key}.apogee_offset_s"),

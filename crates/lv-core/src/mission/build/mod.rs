@@ -2,16 +2,18 @@
 //! One module per part of the file: [`vehicle`] (`[vehicle]`), [`flight`] (`[flight]`,
 //! `[initial_state]`), [`studies`] (`[sensitivity]`, `[dispersions]`, `[estimates]`),
 //! [`targeting`] (`[targeting]`, and `--free` / `--goal` in its place), [`wind`]
-//! (`[environment.wind]`); the rest (launch, gravity, atmosphere, target, integrator,
-//! dynamics) is here.
+//! (`[environment.wind]`), [`planet`] (`[environment.earth]`, gravity, atmosphere); the
+//! rest (launch, target, integrator, dynamics) is here.
 
 mod flight;
+mod planet;
 mod studies;
 mod targeting;
 mod vehicle;
 mod wind;
 
 use flight::build_flight;
+use planet::{build_atmosphere, build_gravity, build_shape};
 use studies::{build_dispersions, build_estimates, build_sensitivity};
 use targeting::build_targeting;
 use vehicle::build_vehicle;
@@ -19,10 +21,14 @@ use wind::build_wind;
 
 use super::config::*;
 use super::MissionDocument;
-use crate::environment::{AtmosphereModel, GravityModel};
 use crate::error::{MissionError, ModelError};
-use crate::frames::{wgs84, EarthRotation, Epoch, Geodetic};
+use crate::frames::{EarthRotation, Epoch, Geodetic};
 use crate::model::*;
+
+/// Highest launch pad, m.
+const MAX_PAD_ALTITUDE_M: f64 = 10_000.0;
+/// Highest start of a flight that starts in the air (`[initial_state]`), m.
+const MAX_START_ALTITUDE_M: f64 = 4e8;
 
 /// Collects the error context (file name) for one build.
 pub(super) struct Checker<'a> {
@@ -74,23 +80,28 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
     let l = &c.launch;
     ck.range("launch.latitude_deg", l.latitude_deg, -90.0, 90.0)?;
     ck.range("launch.longitude_deg", l.longitude_deg, -180.0, 360.0)?;
-    ck.range("launch.altitude_m", l.altitude_m, -5_000.0, 10_000.0)?;
+    // A pad is on the ground (up to 10 km); a flight that starts in the air (a carrier
+    // aircraft's release, a check case, a body in orbit) may start anywhere below the Moon.
+    let top_m = if c.initial_state.is_some() {
+        MAX_START_ALTITUDE_M
+    } else {
+        MAX_PAD_ALTITUDE_M
+    };
+    ck.range("launch.altitude_m", l.altitude_m, -5_000.0, top_m)?;
     ck.range("launch.ut1_minus_utc_s", l.ut1_minus_utc_s, -0.9, 0.9)?;
     let epoch = Epoch::from_utc_rfc3339(&l.epoch_utc, l.ut1_minus_utc_s)
         .map_err(|r| ck.err("launch.epoch_utc", format!("{r}, got {:?}", l.epoch_utc)))?;
-    let gravity = build_gravity(&ck, &c.environment.gravity)?;
-    let atmosphere = match c.environment.atmosphere {
-        AtmosphereConfig::None {} => AtmosphereModel::None,
-        AtmosphereConfig::Us1976 {} => AtmosphereModel::UsStandard1976,
-    };
+    let (shape, rotation_rad_s) = build_shape(&ck, c.environment.earth.as_ref())?;
+    let gravity = build_gravity(&ck, &c.environment.gravity, shape)?;
+    let atmosphere = build_atmosphere(&ck, &c.environment.atmosphere, doc)?;
     let wind = build_wind(&ck, c.environment.wind.as_ref(), doc)?;
     let target = c
         .target
         .as_ref()
-        .map(|t| build_target(&ck, t))
+        .map(|t| build_target(&ck, t, shape))
         .transpose()?;
     let vehicle = build_vehicle(&ck, &c.vehicle, doc)?;
-    let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle)?;
+    let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle, &gravity)?;
     let integrator = build_integrator(&ck, &c.integrator, &c.output)?;
     let a = &c.autopilot;
     let autopilot = AutopilotSettings {
@@ -115,7 +126,11 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         name: c.name.clone(),
         launch_site: Geodetic::from_degrees(l.latitude_deg, l.longitude_deg, l.altitude_m),
         epoch,
-        earth_rotation: EarthRotation::from_epoch(&epoch),
+        shape,
+        earth_rotation: EarthRotation {
+            omega_rad_s: rotation_rad_s,
+            ..EarthRotation::from_epoch(&epoch)
+        },
         gravity,
         atmosphere,
         wind,
@@ -146,40 +161,16 @@ pub(super) fn targeting_problem(
     targeting::targeting_problem(&ck, mission, free, goals, &doc.value)
 }
 
-fn build_gravity(ck: &Checker, g: &GravityConfig) -> Result<GravityModel, MissionError> {
-    Ok(match *g {
-        GravityConfig::None {} => GravityModel::None,
-        GravityConfig::PointMass { mu_m3_s2 } => GravityModel::PointMass {
-            mu_m3_s2: ck.positive(
-                "environment.gravity.mu_m3_s2",
-                mu_m3_s2.unwrap_or(wgs84::GM_M3_S2),
-            )?,
-        },
-        GravityConfig::J2 {
-            mu_m3_s2,
-            j2,
-            radius_m,
-        } => GravityModel::J2 {
-            mu_m3_s2: ck.positive(
-                "environment.gravity.mu_m3_s2",
-                mu_m3_s2.unwrap_or(wgs84::GM_M3_S2),
-            )?,
-            j2: ck.range(
-                "environment.gravity.j2",
-                j2.unwrap_or(wgs84::J2_EGM2008),
-                -0.01,
-                0.01,
-            )?,
-            radius_m: ck.positive(
-                "environment.gravity.radius_m",
-                radius_m.unwrap_or(wgs84::A_M),
-            )?,
-        },
-    })
-}
-
-fn build_target(ck: &Checker, t: &TargetConfig) -> Result<Target, MissionError> {
+fn build_target(
+    ck: &Checker,
+    t: &TargetConfig,
+    shape: crate::frames::PlanetShape,
+) -> Result<Target, MissionError> {
+    if !shape.has_orbits() {
+        return Err(ck.err("target", "a flat planet has no orbits: remove [target]"));
+    }
     Ok(Target {
+        reference_radius_m: shape.equatorial_radius_m(),
         mean_altitude_m: 1000.0 * ck.range("target.altitude_km", t.altitude_km, 80.0, 100_000.0)?,
         velocity_mps: ck.positive("target.velocity_mps", t.velocity_mps)?,
         inclination_rad: ck
