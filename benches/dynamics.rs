@@ -56,7 +56,11 @@ fn dynamics(c: &mut Criterion) {
     g.bench_function("combine_4_stages", |b| {
         b.iter(|| MassProperties::combine(black_box(&parts)))
     });
-    let aero = stage.aero.as_ref().expect("stage 1 has aero");
+    let aero = stage
+        .aero
+        .as_ref()
+        .and_then(|a| a.table())
+        .expect("stage 1 has an aero table");
     let (mach, alpha, beta) = (row.diagnostics.mach, 0.03, -0.01);
     g.bench_function("stage1_aero_lookup", |b| {
         b.iter(|| aero.lookup(black_box(mach), black_box(alpha), black_box(beta)))

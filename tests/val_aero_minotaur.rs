@@ -11,7 +11,11 @@ fn tables() -> Vec<AeroTable> {
         .vehicle
         .stages
         .into_iter()
-        .map(|s| s.aero.expect("every Minotaur stack has a table"))
+        .map(|s| {
+            s.aero
+                .and_then(|a| a.table().cloned())
+                .expect("every Minotaur stack has a table")
+        })
         .collect()
 }
 
@@ -96,7 +100,7 @@ fn val_finless_vehicle_is_statically_unstable_at_lift_off() {
         .map(|s| s.propulsion.propellant_mass_kg())
         .collect();
     let cg = v.stack_mass_properties(0, &full, true).cg_body_m.x;
-    let t = v.stages[0].aero.as_ref().unwrap();
+    let t = v.stages[0].aero.as_ref().and_then(|a| a.table()).unwrap();
     let c = t.lookup(0.8, 4f64.to_radians(), 0.0).coefficients;
     let x_cp = t.moment_reference_body_m.x + c.cm / c.cn * t.reference_length_m;
     assert!(x_cp > cg + 2.0, "cp {x_cp:.2} m, cg {cg:.2} m");

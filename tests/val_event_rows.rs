@@ -101,7 +101,7 @@ fn expected(m: &Mission, f: &Flight, r: &TrajectoryRow, after: bool) -> Expected
         }
         _ => 0.0,
     };
-    let aero_axial_n = match &stage.aero {
+    let aero_axial_n = match stage.aero.as_ref().and_then(|a| a.table()) {
         Some(table) if d.qbar_pa > 1e-3 => {
             let c = table.lookup(d.mach, d.alpha_rad, d.beta_rad).coefficients;
             table.force_and_moment(&c, d.qbar_pa, &d.mass.cg_body_m).0.x

@@ -1,7 +1,8 @@
 //! The planet models of `[environment.earth]`, `[environment.gravity]` and
 //! `[environment.atmosphere]` against closed-form results: a circular orbit's period on a
 //! sphere, the parabola over a flat Earth, a sphere's NED frame, the exponential
-//! atmosphere in a flight's rows, and the Coriolis deflection of a dropped body.
+//! atmosphere in a flight's rows, the Coriolis deflection of a dropped body; and the
+//! drag-only bodies (no table) falling at the closed-form speed.
 
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions, FlightStatus};
@@ -22,6 +23,18 @@ fn drop_mission(
     alt_m: f64,
     v_ned_mps: [f64; 3],
     end_s: f64,
+) -> Mission {
+    drop_mission_with(environment, lat_deg, alt_m, v_ned_mps, end_s, "")
+}
+
+/// [`drop_mission`] with more keys of the stage (`stage_keys`, TOML after its mass model).
+fn drop_mission_with(
+    environment: &str,
+    lat_deg: f64,
+    alt_m: f64,
+    v_ned_mps: [f64; 3],
+    end_s: f64,
+    stage_keys: &str,
 ) -> Mission {
     let text = format!(
         r#"name = "planet check"
@@ -47,6 +60,7 @@ length_m = 0.2032
 diameter_m = 0.1016
 gross_mass_kg = 2.267961895
 mass_model = {{ model = "rigid", x_cg_m = 0.1016, ixx_kg_m2 = 0.0025682174741, iyy_kg_m2 = 0.0084210110376, izz_kg_m2 = 0.0097546559392 }}
+{stage_keys}
 
 [flight]
 end_time_s = {end_s}
@@ -287,6 +301,53 @@ fn val_a_dropped_body_lands_east_by_the_coriolis_deflection() {
         assert!(
             (got - expected).abs() < h0 / SPHERE_RADIUS_M * expected,
             "at {lat_deg}°: {got} m east, closed form {expected} m"
+        );
+    }
+}
+
+#[test]
+fn val_drag_only_bodies_fall_at_the_closed_form_speed() {
+    // Dropped from rest in uniform gravity through air of constant density (an exponential
+    // atmosphere with a scale height of 1e12 m), a body with drag alone falls at
+    // v = v_t tanh(g t / v_t) and has fallen (v_t²/g) ln cosh(g t / v_t), with the terminal
+    // speed v_t = √(2 m g / (ρ CD S)) = √(2 g β / ρ). A constant CD·S and a ballistic
+    // coefficient of the same value are the same body.
+    let rho = 1.225_f64;
+    let env = format!(
+        "[environment.earth]\nshape = \"flat\"\n\
+         [environment.gravity]\nmodel = \"uniform\"\n\
+         [environment.atmosphere]\nmodel = \"exponential\"\ndensity_sea_level_kg_m3 = {rho}\nscale_height_m = 1e12"
+    );
+    let mass_kg = 2.267961895;
+    let cd_s = 0.47 * 0.0081;
+    let beta = mass_kg / cd_s;
+    let v_t = (2.0 * G_MPS2 * beta / rho).sqrt();
+    let h0 = 10_000.0;
+    for aero in [
+        "aero = { cd = 0.47, reference_area_m2 = 0.0081 }".to_string(),
+        format!("aero = {{ ballistic_coefficient_kg_m2 = {beta} }}"),
+    ] {
+        let m = drop_mission_with(&env, 0.0, h0, [0.0; 3], 60.0, &aero);
+        let f = fly3(&m);
+        assert!(f.rows.len() > 50, "{aero}");
+        for row in &f.rows {
+            let t = row.t_s;
+            let x = G_MPS2 * t / v_t;
+            let v_expected = v_t * x.tanh();
+            let fallen = v_t * v_t / G_MPS2 * x.cosh().ln();
+            let v_down = (row.diagnostics.dcm_ned_from_ecef * row.state.v_ecef).z;
+            assert!(
+                (v_down - v_expected).abs() < 1e-7 * v_t,
+                "{aero}: t = {t}: {v_down} vs {v_expected}"
+            );
+            assert!(
+                (h0 - row.geodetic.alt_m - fallen).abs() < 1e-6 * h0,
+                "{aero}: t = {t}"
+            );
+        }
+        println!(
+            "{aero}: terminal speed {v_t:.3} m/s, at 60 s {:.6}",
+            f.rows.last().unwrap().state.v_ecef.norm()
         );
     }
 }

@@ -17,7 +17,7 @@ use crate::frames::{
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::OdeSystem;
 use crate::model::Mission;
-use crate::vehicle::MassProperties;
+use crate::vehicle::{Aerodynamics, MassProperties};
 use nalgebra::SVector;
 
 /// Length of the state vector.
@@ -414,12 +414,15 @@ fn evaluate(
     };
     // Below 1 mPa of dynamic pressure (above about 400 km on an ascent) the aerodynamic
     // force is under 10 mN and the table lookup is skipped.
-    let table = m.vehicle.stages[ctx.bottom_stage].aero.as_ref();
-    let (f_aero_body, m_aero_body, outside_table) = match table {
-        Some(table) if qbar_pa > 1e-3 => {
-            let lookup = table.lookup(mach, alpha_rad, beta_rad);
-            let (f, mo) = table.force_and_moment(&lookup.coefficients, qbar_pa, &mass.cg_body_m);
-            (f, mo, lookup.outside_table)
+    let aero = m.vehicle.stages[ctx.bottom_stage].aero.as_ref();
+    let (f_aero_body, m_aero_body, outside_table) = match aero {
+        Some(aero) if qbar_pa > 1e-3 => {
+            let loads = aero.loads(mach, alpha_rad, beta_rad, qbar_pa, &v_air_body, &mass);
+            (
+                loads.force_body_n,
+                loads.moment_body_nm,
+                loads.outside_table,
+            )
         }
         _ => (Vector3::zeros(), Vector3::zeros(), false),
     };
@@ -480,7 +483,10 @@ fn evaluate(
         let w = s.w_body_rad_s;
         let mut moment = m_aero_body + m_thrust_body + cmd.rcs_torque_nm;
         // Rotary damping, from the rates relative to the (Earth-fixed) air.
-        if let Some(table) = table.filter(|_| qbar_pa > 1e-3) {
+        if let Some(table) = aero
+            .and_then(Aerodynamics::table)
+            .filter(|_| qbar_pa > 1e-3)
+        {
             moment += table.damping_moment(qbar_pa, speed, &w_rel);
         }
         let vm = m.variable_mass_terms;

@@ -486,21 +486,29 @@ impl Default for MassModelConfig {
     }
 }
 
-/// `[vehicle.stage.aero]`.
+/// `[vehicle.stage.aero]`: a table (`table_csv` with its reference area, length and
+/// moment reference point), a constant drag coefficient (`cd` and `reference_area_m2`), or
+/// a ballistic coefficient (`ballistic_coefficient_kg_m2`). A plain struct rather than a
+/// tagged enum so that errors inside it keep their full key path; which keys are present
+/// selects the kind.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AeroConfig {
-    /// CSV with columns `mach,alpha_deg,beta_deg,ca,cy,cn,cl,cm,cln`, relative to the
-    /// mission file.
-    pub table_csv: String,
-    /// Reference area, m².
-    pub reference_area_m2: f64,
-    /// Reference length, m.
-    pub reference_length_m: f64,
-    /// Moment reference point: station from the stage-1 nozzle exit plane, m.
-    pub moment_reference_x_m: f64,
-    /// Rotary damping derivatives (none when omitted).
+    /// CSV with columns `mach,alpha_deg,beta_deg,ca,cy,cn,cl,cm,cln` (or the stability- or
+    /// wind-axis forms), relative to the mission file.
+    pub table_csv: Option<String>,
+    /// Reference area, m² (a table's, or the constant drag coefficient's).
+    pub reference_area_m2: Option<f64>,
+    /// Reference length, m (a table's).
+    pub reference_length_m: Option<f64>,
+    /// Moment reference point: station from the stage-1 nozzle exit plane, m (a table's).
+    pub moment_reference_x_m: Option<f64>,
+    /// Rotary damping derivatives (a table's; none when omitted).
     pub damping: Option<DampingConfig>,
+    /// Constant drag coefficient, dimensionless (drag alone, no table).
+    pub cd: Option<f64>,
+    /// Ballistic coefficient m/(CD·S), kg/m² (drag alone, no table).
+    pub ballistic_coefficient_kg_m2: Option<f64>,
 }
 
 /// `damping = { clp = ..., cmq = ..., cnr = ... }`: per radian of p L/(2V), q L/(2V),

@@ -817,6 +817,41 @@ mod tests {
     }
 
     #[test]
+    fn drag_only_aero_is_built_and_its_keys_checked() {
+        let table = "table_csv = \"minotaur1/aero_stack1.csv\"\nreference_area_m2 = 2.190397   # pi (1.67 m)^2 / 4, as written by the generator\nreference_length_m = 1.67\nmoment_reference_x_m = 0.0";
+        let m = build_with(table, "cd = 0.3\nreference_area_m2 = 2.19").unwrap();
+        assert_eq!(
+            m.vehicle.stages[0].aero,
+            Some(crate::vehicle::Aerodynamics::Drag(
+                crate::vehicle::DragOnly::Constant {
+                    cd: 0.3,
+                    reference_area_m2: 2.19
+                }
+            ))
+        );
+        let e = build_with(table, "cd = 0.3").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].aero.reference_area_m2", "{e}");
+        let e = build_with(
+            table,
+            "cd = 0.3\nreference_area_m2 = 2.19\nreference_length_m = 1.67",
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.key_path, "vehicle.stage[0].aero.reference_length_m",
+            "{e}"
+        );
+        let e = build_with(table, "ballistic_coefficient_kg_m2 = 100.0\ncd = 0.3").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].aero.cd", "{e}");
+        let e = build_with(table, "ballistic_coefficient_kg_m2 = 0.0").unwrap_err();
+        assert_eq!(
+            e.key_path, "vehicle.stage[0].aero.ballistic_coefficient_kg_m2",
+            "{e}"
+        );
+        let e = build_with(table, "reference_area_m2 = 2.19").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].aero.table_csv", "{e}");
+    }
+
+    #[test]
     fn parameters_change_the_document_and_it_builds_again() {
         let mut doc = MissionDocument::default_mission().unwrap();
         let nominal = doc.build().unwrap();

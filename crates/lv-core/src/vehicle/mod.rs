@@ -2,6 +2,7 @@
 //! effectors and the mission-file vehicle follow). Each takes SI inputs, returns SI outputs.
 
 pub mod aero;
+pub mod aerodynamics;
 pub mod budget;
 pub mod control;
 pub mod mass;
@@ -12,6 +13,7 @@ pub mod tables;
 pub use aero::{
     AeroCoefficients, AeroGrid, AeroLookup, AeroTable, CoefficientAxes, DampingDerivatives,
 };
+pub use aerodynamics::{AeroLoads, Aerodynamics, DragOnly};
 pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
 pub use mass::{MassProperties, MassTable, PropellantGrain};

@@ -1,6 +1,6 @@
 //! Stages and the vehicle stack: what flies, and its mass properties at any moment.
 
-use super::{AeroTable, ControlLimits, MassProperties, MassTable, PropellantGrain, Propulsion};
+use super::{Aerodynamics, ControlLimits, MassProperties, MassTable, PropellantGrain, Propulsion};
 use crate::frames::Vector3;
 
 /// Where a stage's mass properties come from.
@@ -40,7 +40,7 @@ pub struct Stage {
     pub mass_model: StageMassModel,
     /// Aerodynamics of the stack with this stage at the bottom (`None`: no aerodynamic
     /// force or moment).
-    pub aero: Option<AeroTable>,
+    pub aero: Option<Aerodynamics>,
     /// Effector limits.
     pub control: ControlLimits,
     /// Thrust the source quotes, N (check value only).

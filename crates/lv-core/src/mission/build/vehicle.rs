@@ -7,8 +7,8 @@ use crate::mission::config::*;
 use crate::mission::MissionDocument;
 use crate::vehicle::tables::{parse_mass_table_csv, parse_thrust_shape_csv};
 use crate::vehicle::{
-    ControlLimits, Fairing, MassProperties, PropellantGrain, Propulsion, SolidMotor, Stage,
-    StageMassModel, ThrustShape, Vehicle,
+    Aerodynamics, ControlLimits, DragOnly, Fairing, MassProperties, PropellantGrain, Propulsion,
+    SolidMotor, Stage, StageMassModel, ThrustShape, Vehicle,
 };
 
 pub(super) fn build_vehicle(
@@ -238,35 +238,11 @@ pub(super) fn build_stage(
             })
         }
     };
-    let aero = match &s.aero {
-        None => None,
-        Some(a) => {
-            let aero_key = key("aero.table_csv");
-            let area = ck.positive(&key("aero.reference_area_m2"), a.reference_area_m2)?;
-            let lref = ck.positive(&key("aero.reference_length_m"), a.reference_length_m)?;
-            let mrp = ck.range(
-                &key("aero.moment_reference_x_m"),
-                a.moment_reference_x_m,
-                -1e3,
-                1e3,
-            )?;
-            let grid = doc.aero_grid(&aero_key, &a.table_csv)?;
-            let mut table =
-                crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
-                    .map_err(|e| ck.model(&key("aero"), e))?;
-            if let Some(d) = a.damping {
-                let derivative = |name: &str, v: f64| {
-                    ck.range(&key(&format!("aero.damping.{name}")), v, -1e4, 1e4)
-                };
-                table.damping = crate::vehicle::DampingDerivatives {
-                    clp: derivative("clp", d.clp)?,
-                    cmq: derivative("cmq", d.cmq)?,
-                    cnr: derivative("cnr", d.cnr)?,
-                };
-            }
-            Some(table)
-        }
-    };
+    let aero = s
+        .aero
+        .as_ref()
+        .map(|a| build_aero(ck, a, doc, &key))
+        .transpose()?;
     let control = match &s.control {
         None => ControlLimits::none(),
         Some(ctl) => ControlLimits {
@@ -293,4 +269,90 @@ pub(super) fn build_stage(
         control,
         quoted_thrust_n,
     })
+}
+
+/// `[vehicle.stage.aero]`: a table, a constant drag coefficient or a ballistic coefficient,
+/// whichever keys the file gives (and only those of one kind).
+fn build_aero(
+    ck: &Checker,
+    a: &AeroConfig,
+    doc: &MissionDocument,
+    key: &dyn Fn(&str) -> String,
+) -> Result<Aerodynamics, MissionError> {
+    let table_keys = [
+        ("table_csv", a.table_csv.is_some()),
+        ("reference_length_m", a.reference_length_m.is_some()),
+        ("moment_reference_x_m", a.moment_reference_x_m.is_some()),
+        ("damping", a.damping.is_some()),
+    ];
+    let refuse = |present: &[(&str, bool)], kind: &str| -> Result<(), MissionError> {
+        match present.iter().find(|(_, p)| *p) {
+            Some((name, _)) => Err(ck.err(
+                &key(&format!("aero.{name}")),
+                format!("is not used by {kind}: give a table, cd, or ballistic_coefficient_kg_m2"),
+            )),
+            None => Ok(()),
+        }
+    };
+    if let Some(beta) = a.ballistic_coefficient_kg_m2 {
+        refuse(&table_keys, "a ballistic coefficient")?;
+        refuse(
+            &[
+                ("cd", a.cd.is_some()),
+                ("reference_area_m2", a.reference_area_m2.is_some()),
+            ],
+            "a ballistic coefficient",
+        )?;
+        return Ok(Aerodynamics::Drag(DragOnly::Ballistic {
+            ballistic_coefficient_kg_m2: ck
+                .positive(&key("aero.ballistic_coefficient_kg_m2"), beta)?,
+        }));
+    }
+    let area = |a: Option<f64>| {
+        let k = key("aero.reference_area_m2");
+        ck.positive(&k, a.ok_or_else(|| ck.err(&k, "is missing"))?)
+    };
+    if let Some(cd) = a.cd {
+        refuse(&table_keys, "a constant drag coefficient")?;
+        return Ok(Aerodynamics::Drag(DragOnly::Constant {
+            cd: ck.range(&key("aero.cd"), cd, 0.0, 100.0)?,
+            reference_area_m2: area(a.reference_area_m2)?,
+        }));
+    }
+    let aero_key = key("aero.table_csv");
+    let csv = a.table_csv.as_ref().ok_or_else(|| {
+        ck.err(
+            &aero_key,
+            "is missing: give a table (table_csv, reference_area_m2, reference_length_m, moment_reference_x_m), cd with reference_area_m2, or ballistic_coefficient_kg_m2",
+        )
+    })?;
+    let required = |name: &str, v: Option<f64>| {
+        let k = key(&format!("aero.{name}"));
+        v.ok_or_else(|| ck.err(&k, "is missing (a table needs it)"))
+    };
+    let area = area(a.reference_area_m2)?;
+    let lref = ck.positive(
+        &key("aero.reference_length_m"),
+        required("reference_length_m", a.reference_length_m)?,
+    )?;
+    let mrp = ck.range(
+        &key("aero.moment_reference_x_m"),
+        required("moment_reference_x_m", a.moment_reference_x_m)?,
+        -1e3,
+        1e3,
+    )?;
+    let grid = doc.aero_grid(&aero_key, csv)?;
+    let mut table =
+        crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
+            .map_err(|e| ck.model(&key("aero"), e))?;
+    if let Some(d) = a.damping {
+        let derivative =
+            |name: &str, v: f64| ck.range(&key(&format!("aero.damping.{name}")), v, -1e4, 1e4);
+        table.damping = crate::vehicle::DampingDerivatives {
+            clp: derivative("clp", d.clp)?,
+            cmq: derivative("cmq", d.cmq)?,
+            cnr: derivative("cnr", d.cnr)?,
+        };
+    }
+    Ok(Aerodynamics::Table(table))
 }
