@@ -21,6 +21,7 @@ fn dynamics(c: &mut Criterion) {
     let guidance = Guidance::new(&m);
     let mode = GuidanceMode::GravityTurn;
     let ignition_s = clock_ignition_s(&m);
+    let shutdown_s = vec![f64::INFINITY; ignition_s.len()];
     let mut g = c.benchmark_group("derivative");
     for dof in [Dof::Three, Dof::Six] {
         let ctx = PhaseContext::new(
@@ -33,6 +34,7 @@ fn dynamics(c: &mut Criterion) {
             true,
             false,
             &ignition_s,
+            &shutdown_s,
         );
         derivative(&ctx, t_s, &x).unwrap();
         g.bench_function(format!("stage1_burn_{dof}"), |b| {

@@ -35,8 +35,12 @@ fn context<'a>(
         bottom == 0,
         false,
         ignition_s,
+        &NO_SHUTDOWN,
     )
 }
+
+/// No stage of these missions cuts off on a condition.
+const NO_SHUTDOWN: [f64; 8] = [f64::INFINITY; 8];
 
 /// The top stage (stage 4) coasting on its own, gravity turn, no motor burning.
 fn coast_context<'a>(

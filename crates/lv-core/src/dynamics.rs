@@ -138,6 +138,9 @@ pub struct PhaseContext<'a> {
     /// Ignition time of each stage, s (infinite while an event-triggered one has not
     /// fired); one entry per stage.
     pub ignition_s: &'a [f64],
+    /// Time of each stage's cutoff on a condition, s (infinite until then: its burn ends
+    /// as planned); one entry per stage. The propellant left at a cutoff stays on board.
+    pub shutdown_s: &'a [f64],
 }
 
 impl<'a> PhaseContext<'a> {
@@ -154,6 +157,7 @@ impl<'a> PhaseContext<'a> {
         fairing_on: bool,
         on_pad: bool,
         ignition_s: &'a [f64],
+        shutdown_s: &'a [f64],
     ) -> Self {
         let v = &mission.vehicle;
         let mut parts = vec![v.payload];
@@ -163,7 +167,7 @@ impl<'a> PhaseContext<'a> {
             }
         }
         // Not burning in this phase: full if above the active stage.
-        let remaining = propellant_remaining(mission, ignition_s, 0.0);
+        let remaining = propellant_remaining(mission, ignition_s, shutdown_s, 0.0);
         for (i, s) in v.stages.iter().enumerate().skip(bottom_stage) {
             if Some(i) != active_stage {
                 parts.push(s.mass_properties(remaining[i]));
@@ -181,6 +185,7 @@ impl<'a> PhaseContext<'a> {
             on_pad,
             fixed_mass: MassProperties::combine(&parts),
             ignition_s,
+            shutdown_s,
         }
     }
 }
@@ -276,15 +281,21 @@ pub fn clock_ignition_s(mission: &Mission) -> Vec<f64> {
 }
 
 /// Propellant remaining in each stage at `t_s`, kg, with stage i ignited at
-/// `ignition_s[i]` s (infinite: not yet); one entry per stage.
-pub fn propellant_remaining(mission: &Mission, ignition_s: &[f64], t_s: f64) -> Vec<f64> {
+/// `ignition_s[i]` s (infinite: not yet) and cut off at `shutdown_s[i]` (infinite: its
+/// burn ends as planned); one entry per stage.
+pub fn propellant_remaining(
+    mission: &Mission,
+    ignition_s: &[f64],
+    shutdown_s: &[f64],
+    t_s: f64,
+) -> Vec<f64> {
     mission
         .vehicle
         .stages
         .iter()
-        .zip(ignition_s)
-        .map(|(s, t_ign)| {
-            let since = t_s - t_ign;
+        .zip(ignition_s.iter().zip(shutdown_s))
+        .map(|(s, (t_ign, t_cut))| {
+            let since = t_s.min(*t_cut) - t_ign;
             s.propulsion.propellant_mass_kg() - s.propulsion.propellant_burned_kg(since.max(0.0))
         })
         .collect()
@@ -299,7 +310,7 @@ fn stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
     match ctx.active_stage {
         Some(k) => {
             let stage = &ctx.mission.vehicle.stages[k];
-            let since = t_s - ctx.ignition_s[k];
+            let since = t_s.min(ctx.shutdown_s[k]) - ctx.ignition_s[k];
             let remaining = stage.propulsion.propellant_mass_kg()
                 - stage.propulsion.propellant_burned_kg(since.max(0.0));
             match ctx.dof {

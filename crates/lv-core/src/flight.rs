@@ -25,7 +25,7 @@ use crate::model::{
     BodyRateFrame, GoalQuantity, IgnitionRule, IntegratorMethod, Mission, SteeringLaw,
 };
 use crate::orbit::OrbitalElements;
-use crate::vehicle::{StageNumber, G0_M_S2};
+use crate::vehicle::{CutoffCondition, StageNumber, G0_M_S2};
 
 /// How the flight ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,6 +97,13 @@ pub enum EventKind {
         /// The stage.
         stage: StageNumber,
     },
+    /// A stage's engines cut off on their condition (`stageN_cutoff_with_X_kg_left`).
+    Cutoff {
+        /// The stage.
+        stage: StageNumber,
+        /// Propellant left on board, kg.
+        propellant_left_kg: f64,
+    },
     /// The fairing was jettisoned (`fairing_jettison`).
     FairingJettison,
     /// The radial velocity changed sign from up to down (`apogee`).
@@ -122,6 +129,13 @@ impl std::fmt::Display for EventKind {
             }
             Self::Separation { stage, .. } => write!(f, "stage{stage}_separation"),
             Self::Burnout { stage } => write!(f, "stage{stage}_burnout"),
+            Self::Cutoff {
+                stage,
+                propellant_left_kg,
+            } => write!(
+                f,
+                "stage{stage}_cutoff_with_{propellant_left_kg:.1}_kg_left"
+            ),
             Self::FairingJettison => f.write_str("fairing_jettison"),
             Self::Apogee => f.write_str("apogee"),
             Self::Impact => f.write_str("impact"),
@@ -277,6 +291,8 @@ enum Condition {
     Impact,
     /// Ignition of stage k at an offset (s) from the predicted apogee.
     ApogeeIgnition(usize, f64),
+    /// Cutoff of the burning stage k on a condition.
+    Cutoff(usize, CutoffCondition),
 }
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
@@ -331,6 +347,8 @@ struct Simulation<'m> {
     active_burning: bool,
     /// Ignition time of each stage, s (infinite until an event-triggered one fires).
     ignition_s: Vec<f64>,
+    /// Time of each stage's cutoff on a condition, s (infinite until then).
+    shutdown_s: Vec<f64>,
     /// The insertion's status while the flight coasts on to `flight.end_time_s`.
     insertion_status: Option<FlightStatus>,
 }
@@ -448,6 +466,7 @@ impl<'m> Simulation<'m> {
             },
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
+            shutdown_s: vec![f64::INFINITY; mission.vehicle.stages.len()],
             ignition_s,
             insertion_status: None,
         };
@@ -480,6 +499,7 @@ impl<'m> Simulation<'m> {
             on_pad: self.on_pad,
             fixed_mass: self.fixed_mass,
             ignition_s: &self.ignition_s,
+            shutdown_s: &self.shutdown_s,
         }
     }
 
@@ -495,15 +515,21 @@ impl<'m> Simulation<'m> {
             self.fairing_on,
             self.on_pad,
             &self.ignition_s,
+            &self.shutdown_s,
         )
         .fixed_mass;
     }
 
     /// The condition events watched in the current configuration.
-    fn conditions(&self) -> [Option<Condition>; 5] {
+    fn conditions(&self) -> [Option<Condition>; 6] {
         if self.on_pad {
-            return [Some(Condition::Liftoff), None, None, None, None];
+            return [Some(Condition::Liftoff), None, None, None, None, None];
         }
+        // The burning stage's cutoff condition, if it has one.
+        let cutoff = self.active.filter(|_| self.active_burning).and_then(|k| {
+            let engine = self.mission.vehicle.stages[k].propulsion.liquid()?;
+            engine.cutoff_condition.map(|c| Condition::Cutoff(k, c))
+        });
         // The next stage up, when it ignites at an offset from apogee.
         let next = StageNumber::of_index(self.bottom).above();
         let apogee_ignition = match self.mission.flight.ignition_of(next) {
@@ -530,6 +556,7 @@ impl<'m> Simulation<'m> {
             Some(Condition::Apogee),
             Some(Condition::Impact),
             apogee_ignition,
+            cutoff,
         ]
     }
 
@@ -564,6 +591,31 @@ impl<'m> Simulation<'m> {
             Condition::ApogeeIgnition(_, offset_s) => self
                 .apogee_timing(x)
                 .map_or(-1.0, |(since, _)| since - offset_s),
+            Condition::Cutoff(_, c) => self.cutoff_value(c, x),
+        }
+    }
+
+    /// A cutoff condition's function: negative until it is reached.
+    fn cutoff_value(&self, c: CutoffCondition, x: &StateVector) -> f64 {
+        let r = Vector3::new(x[0], x[1], x[2]);
+        let v_inertial =
+            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        let mu = self.mu_m3_s2();
+        let energy = 0.5 * v_inertial.norm_squared() - mu / r.norm();
+        match c {
+            CutoffCondition::InertialVelocity { mps } => v_inertial.norm() - mps,
+            CutoffCondition::OrbitalEnergy { j_kg } => energy - j_kg,
+            CutoffCondition::ApogeeAltitude { m } => {
+                // r_a = a (1 + e), with e from the angular momentum: e² = 1 + 2 E h²/μ².
+                // Unbound (E ≥ 0): the apogee is beyond any altitude.
+                if energy >= 0.0 {
+                    return f64::INFINITY;
+                }
+                let a = -mu / (2.0 * energy);
+                let h2 = r.cross(&v_inertial).norm_squared();
+                let e = (1.0 + 2.0 * energy * h2 / (mu * mu)).max(0.0).sqrt();
+                a * (1.0 + e) - self.mission.shape.equatorial_radius_m() - m
+            }
         }
     }
 
@@ -837,7 +889,56 @@ impl<'m> Simulation<'m> {
                 self.status = Some(FlightStatus::Impact);
             }
             Condition::ApogeeIgnition(k, _) => self.ignite(k),
+            Condition::Cutoff(k, _) => self.cut_off(k),
         }
+    }
+
+    /// Stage k's burn ended now (`event`: its burnout, or its cutoff on a condition): the
+    /// insertion if it is the top stage, and the stage above's ignition if that waits on
+    /// this burnout.
+    fn engine_stopped(&mut self, k: usize, event: EventKind) {
+        if self.active == Some(k) {
+            self.active_burning = false;
+        }
+        let stage = StageNumber::of_index(k);
+        self.record_event(event);
+        if self.mission.vehicle.is_last(stage) {
+            self.insert();
+        }
+        // The stage above may ignite after a coast from this burnout.
+        let above = stage.above();
+        if let Some(IgnitionRule::AfterBurnout { delay_s }) = self.mission.flight.ignition_of(above)
+        {
+            if *delay_s == 0.0 {
+                self.ignite(above.index());
+            } else {
+                let t = self.t_s + delay_s;
+                let at = self.schedule.partition_point(|e| e.0 < t);
+                self.schedule
+                    .insert(at, (t, Scheduled::Ignition(above.index())));
+            }
+        }
+    }
+
+    /// Stage k's engines cut off now on their condition: the propellant left stays on
+    /// board and the planned burnout no longer comes.
+    fn cut_off(&mut self, k: usize) {
+        self.shutdown_s[k] = self.t_s;
+        self.schedule
+            .retain(|e| !matches!(e.1, Scheduled::Burnout(j) if j == k));
+        let left_kg = self.mission.vehicle.stages[k]
+            .propulsion
+            .propellant_mass_kg()
+            - self.mission.vehicle.stages[k]
+                .propulsion
+                .propellant_burned_kg(self.t_s - self.ignition_s[k]);
+        self.engine_stopped(
+            k,
+            EventKind::Cutoff {
+                stage: StageNumber::of_index(k),
+                propellant_left_kg: left_kg,
+            },
+        );
     }
 
     /// Ignites stage k now: the stage below separates (with what propellant it has left),
@@ -845,8 +946,12 @@ impl<'m> Simulation<'m> {
     fn ignite(&mut self, k: usize) {
         let below = self.bottom;
         self.ignition_s[k] = self.t_s;
-        let unburnt =
-            crate::dynamics::propellant_remaining(self.mission, &self.ignition_s, self.t_s)[below];
+        let unburnt = crate::dynamics::propellant_remaining(
+            self.mission,
+            &self.ignition_s,
+            &self.shutdown_s,
+            self.t_s,
+        )[below];
         self.bottom = k;
         self.active = Some(k);
         self.active_burning = true;
@@ -868,6 +973,16 @@ impl<'m> Simulation<'m> {
         self.record_event(EventKind::Ignition {
             stage: StageNumber::of_index(k),
         });
+        // A cutoff condition already met at ignition ends the burn at once (the events
+        // watch for crossings, which it will not make).
+        let met = self.mission.vehicle.stages[k]
+            .propulsion
+            .liquid()
+            .and_then(|e| e.cutoff_condition)
+            .is_some_and(|c| self.cutoff_value(c, &self.x) >= 0.0);
+        if met {
+            self.cut_off(k);
+        }
     }
 
     /// Enters steering phase `i`.
@@ -899,30 +1014,12 @@ impl<'m> Simulation<'m> {
             }
             Scheduled::Steering(i) => self.start_steering(i),
             Scheduled::Ignition(k) => self.ignite(k),
-            Scheduled::Burnout(k) => {
-                if self.active == Some(k) {
-                    self.active_burning = false;
-                }
-                let stage = StageNumber::of_index(k);
-                self.record_event(EventKind::Burnout { stage });
-                if self.mission.vehicle.is_last(stage) {
-                    self.insert();
-                }
-                // The stage above may ignite after a coast from this burnout.
-                let above = stage.above();
-                if let Some(IgnitionRule::AfterBurnout { delay_s }) =
-                    self.mission.flight.ignition_of(above)
-                {
-                    if *delay_s == 0.0 {
-                        self.ignite(above.index());
-                    } else {
-                        let t = self.t_s + delay_s;
-                        let at = self.schedule.partition_point(|e| e.0 < t);
-                        self.schedule
-                            .insert(at, (t, Scheduled::Ignition(above.index())));
-                    }
-                }
-            }
+            Scheduled::Burnout(k) => self.engine_stopped(
+                k,
+                EventKind::Burnout {
+                    stage: StageNumber::of_index(k),
+                },
+            ),
             Scheduled::End => {
                 self.record_event(EventKind::End);
                 self.status = Some(self.insertion_status.take().unwrap_or(FlightStatus::Ended));

@@ -244,6 +244,15 @@ impl NamedParam {
     pub fn key_path(self, doc: &Value) -> Result<KeyPath, ParamError> {
         let text = match self {
             Self::Glow => "vehicle.payload.mass_kg".to_string(),
+            // A liquid stage's engines: Isp, and the thrust at that Isp (the mass flow
+            // follows); a solid motor's Isp, and its thrust through the burn time at the
+            // same impulse.
+            Self::StageIsp(k) if has_engine(doc, k) => {
+                format!("vehicle.stage[{}].engine.isp_vac_s", k.index())
+            }
+            Self::StageThrust(k) if has_engine(doc, k) => {
+                format!("vehicle.stage[{}].engine.thrust_vac_n", k.index())
+            }
             Self::StageIsp(k) => format!("vehicle.stage[{}].motor.isp_vac_s", k.index()),
             Self::StageThrust(k) => format!("vehicle.stage[{}].motor.burn_time_s", k.index()),
             Self::StageInertMass(k) => format!("vehicle.stage[{}].gross_mass_kg", k.index()),
@@ -294,15 +303,31 @@ impl NamedParam {
     }
 
     /// The field's value after a change `delta` from `nominal` (both in the field's units
-    /// except for the per cent rules).
-    pub fn changed_value(self, nominal: f64, delta: f64) -> f64 {
-        match self.change_rule() {
+    /// except for the per cent rules), for the field at `path` (a liquid stage's thrust is
+    /// its own field, changed by per cent, where a solid's is its burn time, inversely).
+    pub fn changed_value(self, path: &KeyPath, nominal: f64, delta: f64) -> f64 {
+        let rule = match self {
+            Self::StageThrust(_) if path.to_string().ends_with("thrust_vac_n") => {
+                ChangeRule::Percent
+            }
+            _ => self.change_rule(),
+        };
+        match rule {
             ChangeRule::Percent => nominal * (1.0 + delta / 100.0),
             ChangeRule::InversePercent => nominal / (1.0 + delta / 100.0),
             ChangeRule::Add => nominal + delta,
             ChangeRule::AddWhole => nominal + delta.floor(),
         }
     }
+}
+
+/// Whether stage `k` of the mission file has liquid engines (`[vehicle.stage.engine]`).
+fn has_engine(doc: &Value, k: StageNumber) -> bool {
+    doc.get("vehicle")
+        .and_then(|v| v.get("stage"))
+        .and_then(Value::as_array)
+        .and_then(|stages| stages.get(k.index()))
+        .is_some_and(|s| s.get("engine").is_some())
 }
 
 impl<'de> Deserialize<'de> for NamedParam {
@@ -400,11 +425,11 @@ impl Parameter {
     /// Applies a change from nominal to `doc`; returns the new value of the field.
     pub fn apply(&self, doc: &mut Value, delta: f64) -> Result<f64, ParamError> {
         let nominal = self.nominal(doc)?;
+        let path = self.key_path(doc)?;
         let value = match self {
-            Self::Named(p) => p.changed_value(nominal, delta),
+            Self::Named(p) => p.changed_value(&path, nominal, delta),
             Self::Path(_) => nominal + delta,
         };
-        let path = self.key_path(doc)?;
         if path.get(doc).is_none() {
             // A field left out at its omitted value (checked by `nominal`).
             path.insert(doc, value)?;

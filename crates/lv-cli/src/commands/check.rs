@@ -51,9 +51,12 @@ pub fn run(path: Option<&Path>) -> Result<()> {
     )?;
     for ((stage, s), b) in v.numbered_stages().zip(&budget) {
         // A stage without a motor prints zeros for its motor columns.
-        let (prop_kg, isp_s, burn_s) = s.propulsion.solid().map_or((0.0, 0.0, 0.0), |m| {
-            (m.propellant_mass_kg, m.isp_vac_s, m.burn_time_s)
-        });
+        let p = &s.propulsion;
+        let (prop_kg, isp_s, burn_s) = (
+            p.propellant_mass_kg(),
+            p.isp_vac_s(),
+            p.nominal_burn_time_s().unwrap_or(0.0),
+        );
         writeln!(
             out,
             "{:<5} {:<12} {:>9.1} {:>10.1} {:>9.1} {:>6.1} {:>7.1} {:>9.1} {:>10.1} {:>13.1} {:>13.2} {:>14.2} {:>12.2} {:>10}",
@@ -102,7 +105,7 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         let s1 = &v.stages[0];
         let thrust0 = s1.propulsion.thrust_n(0.0, pad.pressure_pa);
         let avg = budget[0].average_vacuum_thrust_n
-            - pad.pressure_pa * s1.propulsion.solid().map_or(0.0, |m| m.nozzle_exit_area_m2);
+            - pad.pressure_pa * s1.propulsion.nozzle_exit_area_m2();
         let weight = v.glow_kg() * lv_core::vehicle::G0_M_S2;
         writeln!(
             out,
@@ -129,6 +132,11 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         "planet    {}, turning at {:e} rad/s; gravity {}; atmosphere {}",
         m.shape, m.earth_rotation.omega_rad_s, m.gravity, m.atmosphere
     )?;
+    for (stage, s) in v.numbered_stages() {
+        if let Some(e) = s.propulsion.liquid() {
+            writeln!(out, "engines   stage {stage}: {}", describe_engines(e))?;
+        }
+    }
     if !m.wind.is_calm() {
         writeln!(out, "wind      {}", describe_wind(&m.wind))?;
     }
@@ -171,6 +179,39 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// One line on a liquid stage's engines: count, thrust, mass flow, Isp, throttle and
+/// cutoff.
+fn describe_engines(e: &lv_core::vehicle::LiquidEngine) -> String {
+    use lv_core::vehicle::CutoffCondition;
+    let mut line = format!(
+        "{} x {:.2} kN vacuum, {:.3} kg/s, Isp {:.2} s, exit area {:.4} m^2 in all; throttle peak {:.2}; usable {:.1} of {:.1} kg",
+        e.engine_count,
+        e.thrust_vac_n / f64::from(e.engine_count) / 1e3,
+        e.mass_flow_kg_s,
+        e.isp_vac_s(),
+        e.nozzle_exit_area_m2,
+        e.throttle_peak_level(),
+        e.usable_propellant_kg,
+        e.propellant_mass_kg
+    );
+    if let Some(t) = e.cutoff_time_s {
+        line += &format!("; cutoff at {t} s");
+    }
+    match e.cutoff_condition {
+        Some(CutoffCondition::InertialVelocity { mps }) => {
+            line += &format!("; cutoff at inertial speed {mps} m/s")
+        }
+        Some(CutoffCondition::ApogeeAltitude { m }) => {
+            line += &format!("; cutoff at apogee altitude {:.3} km", m / 1e3)
+        }
+        Some(CutoffCondition::OrbitalEnergy { j_kg }) => {
+            line += &format!("; cutoff at orbital energy {j_kg} J/kg")
+        }
+        None => {}
+    }
+    line + &format!("; burns {:.3} s unless cut off sooner", e.burn_time_s())
 }
 
 /// One line on the wind: its steady part, gust and turbulence.

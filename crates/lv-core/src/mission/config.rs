@@ -384,8 +384,10 @@ pub struct StageConfig {
     pub diameter_m: f64,
     /// Gross mass: propellant plus everything that drops with the stage, kg.
     pub gross_mass_kg: f64,
-    /// The motor (none: an unpowered stage).
+    /// The solid motor (none: an unpowered stage, or a liquid one).
     pub motor: Option<MotorConfig>,
+    /// The liquid engines (none: an unpowered stage, or a solid one).
+    pub engine: Option<EngineConfig>,
     /// How the stage's mass properties are obtained.
     #[serde(default)]
     pub mass_model: MassModelConfig,
@@ -416,6 +418,63 @@ pub struct MotorConfig {
     pub thrust_shape: Option<ThrustShapeConfig>,
     /// Thrust the source quotes, kN (a check value only; see `lvs check`).
     pub quoted_thrust_kn: Option<f64>,
+}
+
+/// `[vehicle.stage.engine]`: a liquid stage's engines. Thrust, mass flow and exit area are
+/// each engine's; the load is the stage's.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineConfig {
+    /// Number of engines (1 when omitted).
+    pub count: Option<u32>,
+    /// Vacuum thrust of one engine at full throttle, N.
+    pub thrust_vac_n: f64,
+    /// Vacuum specific impulse, s (or `mass_flow_kg_s`).
+    pub isp_vac_s: Option<f64>,
+    /// Mass flow of one engine at full throttle, kg/s (or `isp_vac_s`).
+    pub mass_flow_kg_s: Option<f64>,
+    /// Sea-level thrust of one engine at full throttle, N (or `nozzle_exit_area_m2`; with
+    /// neither, no pressure term).
+    pub thrust_sl_n: Option<f64>,
+    /// Nozzle exit area of one engine, m².
+    pub nozzle_exit_area_m2: Option<f64>,
+    /// Propellant loaded in the stage, kg.
+    pub propellant_mass_kg: f64,
+    /// Throttle schedule against time since ignition: `{ time_s = [...], level = [...] }`
+    /// (full throttle when omitted).
+    pub throttle: Option<ThrottleConfig>,
+    /// When the burn ends before depletion: the first of these met.
+    pub cutoff: Option<CutoffConfig>,
+    /// Thrust the source quotes, kN (a check value only; see `lvs check`).
+    pub quoted_thrust_kn: Option<f64>,
+}
+
+/// `throttle = { time_s = [...], level = [...] }`: piecewise linear, held after the last
+/// point.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrottleConfig {
+    /// Times since ignition, s, from 0.
+    pub time_s: Vec<f64>,
+    /// Levels (1: full thrust).
+    pub level: Vec<f64>,
+}
+
+/// `cutoff = { ... }`: a time, a residual, and at most one condition of the flight; the
+/// first met ends the burn.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutoffConfig {
+    /// Time after ignition, s.
+    pub time_s: Option<f64>,
+    /// Propellant left on board at cutoff, kg (a residual the burn may not use).
+    pub propellant_left_kg: Option<f64>,
+    /// Inertial speed reached, m/s.
+    pub velocity_inertial_mps: Option<f64>,
+    /// Osculating apogee altitude reached (above the equatorial radius), km.
+    pub apogee_altitude_km: Option<f64>,
+    /// Specific orbital energy reached, J/kg.
+    pub orbital_energy_j_kg: Option<f64>,
 }
 
 /// Kinds of motor.
@@ -454,6 +513,13 @@ pub enum MassModelConfig {
     Table {
         /// Path of the CSV, relative to the mission file.
         csv: String,
+    },
+    /// A liquid stage from geometry: the inert mass as a thin cylindrical shell over the
+    /// stage, the propellant as a settled column that drains from the top of a tank
+    /// centred in the stage.
+    Tank {
+        /// Tank length as a fraction of the stage length.
+        tank_length_fraction: f64,
     },
     /// Constant mass properties of a stage without propellant (mass: the gross mass);
     /// the centre of mass from the stage's aft end, inertias about it in body axes.

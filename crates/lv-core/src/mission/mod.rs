@@ -852,6 +852,101 @@ mod tests {
     }
 
     #[test]
+    fn liquid_engines_are_built_and_their_keys_checked() {
+        // Stage 1's solid motor and geometry model replaced by liquid engines in a tank.
+        let motor_start = DEFAULT_MISSION_TOML.find("[vehicle.stage.motor]").unwrap();
+        let motor_end = motor_start
+            + DEFAULT_MISSION_TOML[motor_start..]
+                .find("[vehicle.stage.mass_model]")
+                .unwrap();
+        let motor = &DEFAULT_MISSION_TOML[motor_start..motor_end];
+        let liquid_text = |engine: &str| {
+            DEFAULT_MISSION_TOML
+                .replacen(motor, &format!("[vehicle.stage.engine]\n{engine}\n\n"), 1)
+                .replacen(
+                    "grain_length_fraction = 0.85",
+                    "tank_length_fraction = 0.85",
+                    1,
+                )
+                .replacen("model = \"geometry\"", "model = \"tank\"", 1)
+                .replacen(
+                    "vehicle.stage[0].mass_model.grain_length_fraction",
+                    "vehicle.stage[0].mass_model.tank_length_fraction",
+                    1,
+                )
+                .replacen(
+                    "\"vehicle.stage[0].motor.thrust_shape\"",
+                    "\"vehicle.stage[0].engine.thrust_vac_n\"",
+                    1,
+                )
+        };
+        let liquid = |engine: &str| {
+            Mission::from_toml_str(&liquid_text(engine), "x.toml", FileSource::Embedded)
+        };
+        let base = "count = 2\nthrust_vac_n = 440e3\nthrust_sl_n = 400e3\nisp_vac_s = 300.0\npropellant_mass_kg = 20785.0";
+        let m = liquid(base).unwrap();
+        let e = m.vehicle.stages[0].propulsion.liquid().unwrap();
+        assert_eq!(e.thrust_vac_n, 880e3);
+        assert!((e.nozzle_exit_area_m2 - 2.0 * 40e3 / 101_325.0).abs() < 1e-12);
+        assert!((e.isp_vac_s() - 300.0).abs() < 1e-9);
+        assert!(
+            (e.burn_time_s() - 20785.0 / (880e3 / (300.0 * crate::vehicle::G0_M_S2))).abs() < 1e-9
+        );
+        let with = |extra: &str| liquid(&format!("{base}\n{extra}"));
+        let e = with("mass_flow_kg_s = 150.0").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].engine.isp_vac_s", "{e}");
+        let e = with("nozzle_exit_area_m2 = 0.4").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].engine.thrust_sl_n", "{e}");
+        let e = with("throttle = { time_s = [0.0, 10.0], level = [1.0, 3.0] }").unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].engine.throttle", "{e}");
+        let e = with("cutoff = { velocity_inertial_mps = 3000.0, apogee_altitude_km = 200.0 }")
+            .unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].engine.cutoff", "{e}");
+        let e = with("cutoff = { propellant_left_kg = 30000.0 }").unwrap_err();
+        assert_eq!(
+            e.key_path, "vehicle.stage[0].engine.cutoff.propellant_left_kg",
+            "{e}"
+        );
+        let m = with("cutoff = { propellant_left_kg = 785.0, time_s = 1000.0 }").unwrap();
+        assert_eq!(
+            m.vehicle.stages[0]
+                .propulsion
+                .liquid()
+                .unwrap()
+                .usable_propellant_kg,
+            20_000.0
+        );
+        let e = liquid(&base.replace("propellant_mass_kg = 20785.0", "propellant_mass_kg = 1e6"))
+            .unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].gross_mass_kg", "{e}");
+        // Stage 1's thrust is its engines' vacuum thrust, changed by per cent at the same
+        // Isp (the mass flow follows); its Isp the engines' Isp.
+        let text = liquid_text(base);
+        let mut doc =
+            MissionDocument::from_toml_str(&text, "x.toml", FileSource::Embedded).unwrap();
+        let stage1 = crate::vehicle::StageNumber::FIRST;
+        doc.apply(
+            &crate::params::Parameter::Named(NamedParam::StageThrust(stage1)),
+            5.0,
+        )
+        .unwrap();
+        doc.apply(
+            &crate::params::Parameter::Named(NamedParam::StageIsp(stage1)),
+            -2.0,
+        )
+        .unwrap();
+        let m = doc.build().unwrap();
+        let e = m.vehicle.stages[0].propulsion.liquid().unwrap();
+        assert!((e.thrust_vac_n - 2.0 * 440e3 * 1.05).abs() < 1e-6);
+        assert!((e.isp_vac_s() - 300.0 * 0.98).abs() < 1e-9);
+        // A solid grain model is not a liquid's.
+        let text =
+            DEFAULT_MISSION_TOML.replacen(motor, &format!("[vehicle.stage.engine]\n{base}\n\n"), 1);
+        let e = Mission::from_toml_str(&text, "x.toml", FileSource::Embedded).unwrap_err();
+        assert_eq!(e.key_path, "vehicle.stage[0].mass_model.model", "{e}");
+    }
+
+    #[test]
     fn parameters_change_the_document_and_it_builds_again() {
         let mut doc = MissionDocument::default_mission().unwrap();
         let nominal = doc.build().unwrap();

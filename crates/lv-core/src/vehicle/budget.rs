@@ -46,6 +46,24 @@ impl Vehicle {
                             - P0_PA * motor.nozzle_exit_area_m2,
                         quoted_thrust_n: s.quoted_thrust_n,
                     },
+                    Propulsion::Liquid(engine) => {
+                        // The burn as planned: its usable propellant, or what its cutoff
+                        // time leaves unburnt (a condition cutoff is not known in advance).
+                        let burned = engine.propellant_burned_kg(engine.burn_time_s());
+                        let mf = m0 - burned;
+                        let average = engine.isp_vac_s() * G0_M_S2 * burned / engine.burn_time_s();
+                        StageBudget {
+                            initial_mass_kg: m0,
+                            burnout_mass_kg: mf,
+                            ideal_delta_v_mps: engine.isp_vac_s() * G0_M_S2 * (m0 / mf).ln(),
+                            average_vacuum_thrust_n: average,
+                            peak_vacuum_thrust_n: engine.thrust_vac_n
+                                * engine.throttle_peak_level(),
+                            average_sea_level_thrust_n: average
+                                - P0_PA * engine.nozzle_exit_area_m2,
+                            quoted_thrust_n: s.quoted_thrust_n,
+                        }
+                    }
                     Propulsion::None => StageBudget {
                         initial_mass_kg: m0,
                         burnout_mass_kg: m0,

@@ -134,6 +134,45 @@ impl PropellantGrain {
     }
 }
 
+/// A liquid propellant as a settled column of uniform density filling a cylindrical tank
+/// from its aft end (the thrust settles it): with `remaining_kg` left the column is
+/// l = L m/m₀ long, its centre of mass l/2 above the tank's aft end, Ixx = m R²/2 and
+/// Iyy = Izz = m (3R² + l²)/12. The liquid is taken to turn with the tank (no slosh, no
+/// lag in roll): the stated simplification.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PropellantTank {
+    /// Loaded propellant mass, kg.
+    pub loaded_mass_kg: f64,
+    /// Tank radius, m.
+    pub radius_m: f64,
+    /// Tank length (the full column's), m.
+    pub length_m: f64,
+    /// Station of the tank's aft end, m.
+    pub x_aft_m: f64,
+}
+
+impl PropellantTank {
+    /// Mass properties with `remaining_kg` of propellant left (clamped to [0, loaded]).
+    pub fn properties(&self, remaining_kg: f64) -> MassProperties {
+        let m = remaining_kg.clamp(0.0, self.loaded_mass_kg);
+        if m <= 0.0 {
+            return MassProperties::zero();
+        }
+        let l = self.length_m * m / self.loaded_mass_kg;
+        let r2 = self.radius_m.powi(2);
+        let transverse = m * (3.0 * r2 + l * l) / 12.0;
+        MassProperties {
+            mass_kg: m,
+            cg_body_m: Vector3::new(self.x_aft_m + 0.5 * l, 0.0, 0.0),
+            inertia_cg_kg_m2: Matrix3::from_diagonal(&Vector3::new(
+                0.5 * m * r2,
+                transverse,
+                transverse,
+            )),
+        }
+    }
+}
+
 /// Explicit mass properties of one stage against its propellant fraction, as a CAD tool
 /// (the paper used CATIA) reports them: mass, x_cg, and the principal inertias, linearly
 /// interpolated between rows.
@@ -202,6 +241,25 @@ impl MassTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tank_drains_from_the_top_as_a_solid_cylinder_column() {
+        let tank = PropellantTank {
+            loaded_mass_kg: 1000.0,
+            radius_m: 1.0,
+            length_m: 8.0,
+            x_aft_m: 2.0,
+        };
+        let full = tank.properties(1000.0);
+        assert_eq!(full.cg_body_m.x, 6.0);
+        assert!((full.inertia_cg_kg_m2[(0, 0)] - 500.0).abs() < 1e-12);
+        assert!((full.inertia_cg_kg_m2[(1, 1)] - 1000.0 * (3.0 + 64.0) / 12.0).abs() < 1e-9);
+        // Half left: a 4 m column from the tank's bottom.
+        let half = tank.properties(500.0);
+        assert_eq!(half.cg_body_m.x, 4.0);
+        assert!((half.inertia_cg_kg_m2[(2, 2)] - 500.0 * (3.0 + 16.0) / 12.0).abs() < 1e-9);
+        assert_eq!(tank.properties(-1.0).mass_kg, 0.0);
+    }
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-9 * b.abs().max(1.0)

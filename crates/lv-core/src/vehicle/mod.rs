@@ -5,6 +5,7 @@ pub mod aero;
 pub mod aerodynamics;
 pub mod budget;
 pub mod control;
+pub mod liquid;
 pub mod mass;
 pub mod motor;
 pub mod stage;
@@ -16,7 +17,8 @@ pub use aero::{
 pub use aerodynamics::{AeroLoads, Aerodynamics, DragOnly};
 pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
-pub use mass::{MassProperties, MassTable, PropellantGrain};
+pub use liquid::{CutoffCondition, LiquidEngine, Throttle};
+pub use mass::{MassProperties, MassTable, PropellantGrain, PropellantTank};
 pub use motor::{Propulsion, SolidMotor, ThrustShape};
 pub use stage::{numbered, Fairing, Stage, StageMassModel, StageNumber, Vehicle};
 

@@ -203,13 +203,13 @@ impl SolidMotor {
     }
 }
 
-/// The propulsion of one stage. An enum, so that a liquid stage (thrust and mass-flow
-/// schedules, shutdown on command) is one more variant here and nothing else changes:
-/// the rest of lvs asks only these methods.
+/// The propulsion of one stage: the rest of lvs asks only these methods.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Propulsion {
     /// A solid motor burning to depletion.
     Solid(SolidMotor),
+    /// Liquid engines, throttled, cut off on a time, a residual or a condition.
+    Liquid(super::LiquidEngine),
     /// No motor: an unpowered body (a dropped sphere, a jettisoned stage).
     None,
 }
@@ -219,6 +219,7 @@ impl Propulsion {
     pub fn thrust_n(&self, t_s: f64, p_atm_pa: f64) -> f64 {
         match self {
             Self::Solid(m) => m.thrust_n(t_s, p_atm_pa),
+            Self::Liquid(e) => e.thrust_n(t_s, p_atm_pa),
             Self::None => 0.0,
         }
     }
@@ -227,6 +228,7 @@ impl Propulsion {
     pub fn mass_flow_kg_s(&self, t_s: f64) -> f64 {
         match self {
             Self::Solid(m) => m.mass_flow_kg_s(t_s),
+            Self::Liquid(e) => e.mass_flow_at_kg_s(t_s),
             Self::None => 0.0,
         }
     }
@@ -235,6 +237,7 @@ impl Propulsion {
     pub fn propellant_burned_kg(&self, t_s: f64) -> f64 {
         match self {
             Self::Solid(m) => m.propellant_burned_kg(t_s),
+            Self::Liquid(e) => e.propellant_burned_kg(t_s),
             Self::None => 0.0,
         }
     }
@@ -243,6 +246,7 @@ impl Propulsion {
     pub fn propellant_mass_kg(&self) -> f64 {
         match self {
             Self::Solid(m) => m.propellant_mass_kg,
+            Self::Liquid(e) => e.propellant_mass_kg,
             Self::None => 0.0,
         }
     }
@@ -252,6 +256,7 @@ impl Propulsion {
     pub fn nominal_burn_time_s(&self) -> Option<f64> {
         match self {
             Self::Solid(m) => Some(m.burn_time_s),
+            Self::Liquid(e) => Some(e.burn_time_s()),
             Self::None => None,
         }
     }
@@ -268,6 +273,13 @@ impl Propulsion {
                 .map(|tau| ignition_s + tau * m.burn_time_s)
                 .find(|&t| t > t_s)
                 .unwrap_or(f64::INFINITY),
+            Self::Liquid(e) => e
+                .throttle
+                .knots_s()
+                .iter()
+                .map(|k| ignition_s + k)
+                .find(|&t| t > t_s)
+                .unwrap_or(f64::INFINITY),
             Self::None => f64::INFINITY,
         }
     }
@@ -276,7 +288,33 @@ impl Propulsion {
     pub fn solid(&self) -> Option<&SolidMotor> {
         match self {
             Self::Solid(m) => Some(m),
-            Self::None => None,
+            Self::Liquid(_) | Self::None => None,
+        }
+    }
+
+    /// The liquid engines, if these are.
+    pub fn liquid(&self) -> Option<&super::LiquidEngine> {
+        match self {
+            Self::Liquid(e) => Some(e),
+            Self::Solid(_) | Self::None => None,
+        }
+    }
+
+    /// Vacuum specific impulse, s (zero without a motor).
+    pub fn isp_vac_s(&self) -> f64 {
+        match self {
+            Self::Solid(m) => m.isp_vac_s,
+            Self::Liquid(e) => e.isp_vac_s(),
+            Self::None => 0.0,
+        }
+    }
+
+    /// Nozzle exit area, m² (the pressure term; zero without a motor).
+    pub fn nozzle_exit_area_m2(&self) -> f64 {
+        match self {
+            Self::Solid(m) => m.nozzle_exit_area_m2,
+            Self::Liquid(e) => e.nozzle_exit_area_m2,
+            Self::None => 0.0,
         }
     }
 }

@@ -1,6 +1,9 @@
 //! Stages and the vehicle stack: what flies, and its mass properties at any moment.
 
-use super::{Aerodynamics, ControlLimits, MassProperties, MassTable, PropellantGrain, Propulsion};
+use super::{
+    Aerodynamics, ControlLimits, MassProperties, MassTable, PropellantGrain, PropellantTank,
+    Propulsion,
+};
 use crate::frames::Vector3;
 
 /// Where a stage's mass properties come from.
@@ -12,6 +15,14 @@ pub enum StageMassModel {
         inert: MassProperties,
         /// The propellant.
         grain: PropellantGrain,
+    },
+    /// Inert mass as a shell over the stage, propellant as a settled column in a tank (a
+    /// liquid stage).
+    Tank {
+        /// Everything but propellant.
+        inert: MassProperties,
+        /// The propellant.
+        tank: PropellantTank,
     },
     /// An explicit table of the whole stage against propellant fraction, positions already
     /// in vehicle stations.
@@ -66,6 +77,9 @@ impl Stage {
             StageMassModel::Geometry { inert, grain } => {
                 MassProperties::combine(&[*rest, *inert, grain.properties(propellant_remaining_kg)])
             }
+            StageMassModel::Tank { inert, tank } => {
+                MassProperties::combine(&[*rest, *inert, tank.properties(propellant_remaining_kg)])
+            }
             _ => MassProperties::combine(&[*rest, self.mass_properties(propellant_remaining_kg)]),
         }
     }
@@ -75,6 +89,9 @@ impl Stage {
         match &self.mass_model {
             StageMassModel::Geometry { inert, grain } => {
                 MassProperties::combine(&[*inert, grain.properties(propellant_remaining_kg)])
+            }
+            StageMassModel::Tank { inert, tank } => {
+                MassProperties::combine(&[*inert, tank.properties(propellant_remaining_kg)])
             }
             StageMassModel::Table(t) => {
                 t.properties(propellant_remaining_kg / self.propulsion.propellant_mass_kg())

@@ -101,6 +101,21 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         .map(|t| build_target(&ck, t, shape))
         .transpose()?;
     let vehicle = build_vehicle(&ck, &c.vehicle, doc)?;
+    for (i, s) in vehicle.stages.iter().enumerate() {
+        let orbital = s
+            .propulsion
+            .liquid()
+            .and_then(|e| e.cutoff_condition)
+            .is_some_and(|c| {
+                !matches!(c, crate::vehicle::CutoffCondition::InertialVelocity { .. })
+            });
+        if orbital && gravity.mu_m3_s2().is_none() {
+            return Err(ck.err(
+                &format!("vehicle.stage[{i}].engine.cutoff"),
+                "an apogee or energy cutoff is of the two-body orbit: it needs point_mass or j2 gravity",
+            ));
+        }
+    }
     let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle, &gravity)?;
     let integrator = build_integrator(&ck, &c.integrator, &c.output)?;
     let a = &c.autopilot;

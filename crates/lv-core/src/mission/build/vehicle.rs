@@ -84,8 +84,17 @@ pub(super) fn build_stage(
     let length_m = ck.positive(&key("length_m"), s.length_m)?;
     let diameter_m = ck.positive(&key("diameter_m"), s.diameter_m)?;
     let gross_mass_kg = ck.positive(&key("gross_mass_kg"), s.gross_mass_kg)?;
+    if s.motor.is_some() && s.engine.is_some() {
+        return Err(ck.err(
+            &key("engine"),
+            "a stage has a solid motor or liquid engines, not both",
+        ));
+    }
     let (propulsion, quoted_thrust_n) = match s.motor.as_ref().map(|m| (m.kind, m)) {
-        None => (Propulsion::None, None),
+        None => match &s.engine {
+            None => (Propulsion::None, None),
+            Some(e) => build_engine(ck, e, gross_mass_kg, &key)?,
+        },
         Some((MotorKind::Solid, motor)) => {
             let MotorConfig {
                 propellant_mass_kg,
@@ -146,6 +155,18 @@ pub(super) fn build_stage(
     };
     let m_p = propulsion.propellant_mass_kg();
     let mass_model = match &s.mass_model {
+        MassModelConfig::Geometry { .. } if propulsion.liquid().is_some() => {
+            return Err(ck.err(
+                &key("mass_model.model"),
+                "\"geometry\" models a solid grain: a liquid stage uses \"tank\" or \"table\"",
+            ))
+        }
+        MassModelConfig::Tank { .. } if propulsion.solid().is_some() => {
+            return Err(ck.err(
+                &key("mass_model.model"),
+                "\"tank\" models a liquid's column: a solid stage uses \"geometry\" or \"table\"",
+            ))
+        }
         MassModelConfig::Geometry {
             grain_length_fraction,
         } => {
@@ -168,6 +189,31 @@ pub(super) fn build_stage(
                     outer_radius_m: 0.5 * diameter_m,
                     length_m: grain_length,
                     x_aft_m: x_aft_m + 0.5 * (length_m - grain_length),
+                },
+            }
+        }
+        MassModelConfig::Tank {
+            tank_length_fraction,
+        } => {
+            let f = ck.range(
+                &key("mass_model.tank_length_fraction"),
+                *tank_length_fraction,
+                0.05,
+                1.0,
+            )?;
+            let tank_length = f * length_m;
+            StageMassModel::Tank {
+                inert: MassProperties::cylinder_shell(
+                    gross_mass_kg - m_p,
+                    0.5 * diameter_m,
+                    length_m,
+                    x_aft_m,
+                ),
+                tank: crate::vehicle::PropellantTank {
+                    loaded_mass_kg: m_p,
+                    radius_m: 0.5 * diameter_m,
+                    length_m: tank_length,
+                    x_aft_m: x_aft_m + 0.5 * (length_m - tank_length),
                 },
             }
         }
@@ -355,4 +401,122 @@ fn build_aero(
         };
     }
     Ok(Aerodynamics::Table(table))
+}
+
+/// Sea-level standard pressure, Pa: an engine's exit area from its sea-level and vacuum
+/// thrust, A_e = (T_vac − T_sl)/p0.
+const SEA_LEVEL_PRESSURE_PA: f64 = 101_325.0;
+
+/// `[vehicle.stage.engine]`: the totals of its engines, the throttle schedule and the
+/// cutoff, each value checked with its key path.
+fn build_engine(
+    ck: &Checker,
+    e: &EngineConfig,
+    gross_mass_kg: f64,
+    key: &dyn Fn(&str) -> String,
+) -> Result<(Propulsion, Option<f64>), MissionError> {
+    let k = |name: &str| key(&format!("engine.{name}"));
+    let count = e.count.unwrap_or(1);
+    if !(1..=100).contains(&count) {
+        return Err(ck.err(&k("count"), format!("must be within [1, 100], got {count}")));
+    }
+    let n = f64::from(count);
+    let thrust_vac = ck.positive(&k("thrust_vac_n"), e.thrust_vac_n)?;
+    let mass_flow = match (e.isp_vac_s, e.mass_flow_kg_s) {
+        (Some(isp), None) => {
+            thrust_vac / (ck.positive(&k("isp_vac_s"), isp)? * crate::vehicle::G0_M_S2)
+        }
+        (None, Some(mdot)) => ck.positive(&k("mass_flow_kg_s"), mdot)?,
+        _ => {
+            return Err(ck.err(
+                &k("isp_vac_s"),
+                "give isp_vac_s or mass_flow_kg_s (one of them)",
+            ))
+        }
+    };
+    let exit_area = match (e.thrust_sl_n, e.nozzle_exit_area_m2) {
+        (None, None) => 0.0,
+        (None, Some(a)) => ck.non_negative(&k("nozzle_exit_area_m2"), a)?,
+        (Some(t_sl), None) => {
+            let t_sl = ck.positive(&k("thrust_sl_n"), t_sl)?;
+            if t_sl > thrust_vac {
+                return Err(ck.err(
+                    &k("thrust_sl_n"),
+                    format!("must not exceed thrust_vac_n ({thrust_vac} N), got {t_sl}"),
+                ));
+            }
+            (thrust_vac - t_sl) / SEA_LEVEL_PRESSURE_PA
+        }
+        (Some(_), Some(_)) => {
+            return Err(ck.err(
+                &k("thrust_sl_n"),
+                "give thrust_sl_n or nozzle_exit_area_m2, not both",
+            ))
+        }
+    };
+    let m_p = ck.positive(&k("propellant_mass_kg"), e.propellant_mass_kg)?;
+    if m_p >= gross_mass_kg {
+        return Err(ck.err(
+            &key("gross_mass_kg"),
+            format!("must exceed the engine's propellant mass ({m_p} kg), got {gross_mass_kg}"),
+        ));
+    }
+    let throttle = match &e.throttle {
+        None => crate::vehicle::Throttle::full(),
+        Some(t) => crate::vehicle::Throttle::new(&t.time_s, &t.level)
+            .map_err(|err| ck.model(&k("throttle"), err))?,
+    };
+    let cutoff = e.cutoff.clone().unwrap_or_default();
+    let left = cutoff
+        .propellant_left_kg
+        .map(|l| ck.range(&k("cutoff.propellant_left_kg"), l, 0.0, m_p * (1.0 - 1e-9)))
+        .transpose()?
+        .unwrap_or(0.0);
+    let cutoff_time = cutoff
+        .time_s
+        .map(|t| ck.positive(&k("cutoff.time_s"), t))
+        .transpose()?;
+    use crate::vehicle::CutoffCondition;
+    let conditions = [
+        cutoff
+            .velocity_inertial_mps
+            .map(|v| ck.positive(&k("cutoff.velocity_inertial_mps"), v))
+            .transpose()?
+            .map(|mps| CutoffCondition::InertialVelocity { mps }),
+        cutoff
+            .apogee_altitude_km
+            .map(|h| ck.range(&k("cutoff.apogee_altitude_km"), h, 0.0, 1e6))
+            .transpose()?
+            .map(|h| CutoffCondition::ApogeeAltitude { m: 1000.0 * h }),
+        cutoff
+            .orbital_energy_j_kg
+            .map(|e| ck.range(&k("cutoff.orbital_energy_j_kg"), e, -1e9, 1e9))
+            .transpose()?
+            .map(|j_kg| CutoffCondition::OrbitalEnergy { j_kg }),
+    ];
+    let mut given = conditions.iter().flatten();
+    let condition = given.next().copied();
+    if given.next().is_some() {
+        return Err(ck.err(
+            &k("cutoff"),
+            "give at most one condition (velocity_inertial_mps, apogee_altitude_km or orbital_energy_j_kg)",
+        ));
+    }
+    let engine = crate::vehicle::LiquidEngine::new(
+        count,
+        n * thrust_vac,
+        n * mass_flow,
+        n * exit_area,
+        m_p,
+        m_p - left,
+        throttle,
+        cutoff_time,
+        condition,
+    )
+    .map_err(|err| ck.model(&key("engine"), err))?;
+    let quoted = e
+        .quoted_thrust_kn
+        .map(|q| ck.positive(&k("quoted_thrust_kn"), q).map(|q| q * 1000.0))
+        .transpose()?;
+    Ok((Propulsion::Liquid(engine), quoted))
 }
