@@ -35,6 +35,7 @@ fn dynamics(c: &mut Criterion) {
             false,
             &ignition_s,
             &shutdown_s,
+            &[],
         );
         derivative(&ctx, t_s, &x).unwrap();
         g.bench_function(format!("stage1_burn_{dof}"), |b| {

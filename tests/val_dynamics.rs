@@ -36,6 +36,7 @@ fn context<'a>(
         false,
         ignition_s,
         &NO_SHUTDOWN,
+        &[],
     )
 }
 

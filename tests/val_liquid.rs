@@ -3,27 +3,21 @@
 //! cutoff on the osculating apogee located where that apogee is reached, with the
 //! propellant left on board.
 
+mod common;
+
+use common::delta3::*;
+use common::event_time;
 use lv_core::dynamics::Dof;
-use lv_core::flight::{fly, EventKind, Flight, FlightOptions};
+use lv_core::flight::{fly, EventKind, FlightOptions};
 use lv_core::mission::{FileSource, Mission};
 use lv_core::orbit::OrbitalElements;
 use lv_core::vehicle::StageNumber;
 
+// Betts's planet (Example 6.15). The vehicle is Delta III's core and second stage
+// (`common::delta3`), the core with two of its engines (twice the thrust and mass flow,
+// half the burn time) so that it lifts off without the boosters.
 const MU_M3_S2: f64 = 3.986_012e14;
 const RADIUS_M: f64 = 6_378_145.0;
-
-// Delta III's core and second stage (Betts, Example 6.15), the core with two of its
-// engines (twice the thrust and mass flow, half the burn time) so that it lifts off
-// without the boosters.
-const CORE_GROSS_KG: f64 = 104_380.0;
-const CORE_PROPELLANT_KG: f64 = 95_550.0;
-const CORE_THRUST_N: f64 = 1_083_100.0;
-const CORE_BURN_S: f64 = 261.0;
-const UPPER_GROSS_KG: f64 = 19_300.0;
-const UPPER_PROPELLANT_KG: f64 = 16_820.0;
-const UPPER_THRUST_N: f64 = 110_094.0;
-const UPPER_BURN_S: f64 = 700.0;
-const PAYLOAD_KG: f64 = 4_164.0;
 const APOGEE_CUTOFF_KM: f64 = 800.0;
 
 fn two_stage_liquid() -> Mission {
@@ -112,14 +106,6 @@ interval_s = 1.0
 "#,
     );
     Mission::from_toml_str(&text, "liquid.toml", FileSource::Embedded).unwrap()
-}
-
-fn event_time(f: &Flight, kind: impl Fn(&EventKind) -> bool) -> f64 {
-    f.events
-        .iter()
-        .find(|e| kind(&e.kind))
-        .expect("the event")
-        .t_s
 }
 
 #[test]

@@ -141,6 +141,18 @@ pub struct PhaseContext<'a> {
     /// Time of each stage's cutoff on a condition, s (infinite until then: its burn ends
     /// as planned); one entry per stage. The propellant left at a cutoff stays on board.
     pub shutdown_s: &'a [f64],
+    /// Whether each booster group is attached (on stage 1) and burning (before its
+    /// burnout event); one entry per group.
+    pub boosters: &'a [BoosterState],
+}
+
+/// A booster group's state in a phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BoosterState {
+    /// Still on the vehicle.
+    pub attached: bool,
+    /// Not burnt out yet (its thrust counts).
+    pub burning: bool,
 }
 
 impl<'a> PhaseContext<'a> {
@@ -158,6 +170,7 @@ impl<'a> PhaseContext<'a> {
         on_pad: bool,
         ignition_s: &'a [f64],
         shutdown_s: &'a [f64],
+        boosters: &'a [BoosterState],
     ) -> Self {
         let v = &mission.vehicle;
         let mut parts = vec![v.payload];
@@ -186,6 +199,7 @@ impl<'a> PhaseContext<'a> {
             fixed_mass: MassProperties::combine(&parts),
             ignition_s,
             shutdown_s,
+            boosters,
         }
     }
 }
@@ -307,6 +321,35 @@ pub fn propellant_remaining(
 /// The 3DOF model needs only the mass: it gets the total mass with the centre of mass and
 /// inertia of the constant parts (unused by its equations).
 fn stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
+    let core = core_stack_mass(ctx, t_s);
+    let groups = &ctx.mission.vehicle.boosters;
+    if groups.is_empty() || ctx.bottom_stage != 0 {
+        return core;
+    }
+    // The attached booster groups, on stage 1.
+    let mut parts = vec![core];
+    for (g, state) in groups.iter().zip(ctx.boosters) {
+        if state.attached {
+            parts.push(match ctx.dof {
+                Dof::Six => g.mass_properties(t_s),
+                Dof::Three => MassProperties {
+                    mass_kg: g.mass_kg(t_s),
+                    ..MassProperties::zero()
+                },
+            });
+        }
+    }
+    match ctx.dof {
+        Dof::Six => MassProperties::combine(&parts),
+        Dof::Three => MassProperties {
+            mass_kg: parts.iter().map(|p| p.mass_kg).sum(),
+            ..core
+        },
+    }
+}
+
+/// [`stack_mass`] without the boosters.
+fn core_stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
     match ctx.active_stage {
         Some(k) => {
             let stage = &ctx.mission.vehicle.stages[k];
@@ -388,6 +431,19 @@ fn evaluate(
             (thrust, stage.x_aft_m, stage.control)
         }
         None => (0.0, 0.0, m.vehicle.stages[ctx.bottom_stage].control),
+    };
+    // The attached boosters' thrust, along the axis.
+    let thrust_n = if m.vehicle.boosters.is_empty() || ctx.bottom_stage != 0 {
+        thrust_n
+    } else {
+        thrust_n
+            + m.vehicle
+                .boosters
+                .iter()
+                .zip(ctx.boosters)
+                .filter(|(_, s)| s.attached && s.burning)
+                .map(|(g, _)| g.thrust_n(t_s, air.pressure_pa))
+                .sum::<f64>()
     };
     let g = m
         .gravity

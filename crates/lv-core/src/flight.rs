@@ -104,6 +104,21 @@ pub enum EventKind {
         /// Propellant left on board, kg.
         propellant_left_kg: f64,
     },
+    /// A booster group ignited (`boosterN_ignition`, N from 1 in the file's order).
+    BoosterIgnition {
+        /// The group, from 1.
+        group: usize,
+    },
+    /// A booster group burnt out (`boosterN_burnout`).
+    BoosterBurnout {
+        /// The group, from 1.
+        group: usize,
+    },
+    /// A booster group was jettisoned (`boosterN_jettison`).
+    BoosterJettison {
+        /// The group, from 1.
+        group: usize,
+    },
     /// The fairing was jettisoned (`fairing_jettison`).
     FairingJettison,
     /// The radial velocity changed sign from up to down (`apogee`).
@@ -136,6 +151,9 @@ impl std::fmt::Display for EventKind {
                 f,
                 "stage{stage}_cutoff_with_{propellant_left_kg:.1}_kg_left"
             ),
+            Self::BoosterIgnition { group } => write!(f, "booster{group}_ignition"),
+            Self::BoosterBurnout { group } => write!(f, "booster{group}_burnout"),
+            Self::BoosterJettison { group } => write!(f, "booster{group}_jettison"),
             Self::FairingJettison => f.write_str("fairing_jettison"),
             Self::Apogee => f.write_str("apogee"),
             Self::Impact => f.write_str("impact"),
@@ -278,6 +296,9 @@ enum Scheduled {
     Steering(usize),
     Ignition(usize),
     Burnout(usize),
+    BoosterIgnition(usize),
+    BoosterBurnout(usize),
+    BoosterJettison(usize),
     FairingTime,
     End,
 }
@@ -349,6 +370,8 @@ struct Simulation<'m> {
     ignition_s: Vec<f64>,
     /// Time of each stage's cutoff on a condition, s (infinite until then).
     shutdown_s: Vec<f64>,
+    /// Each booster group's state.
+    boosters: Vec<crate::dynamics::BoosterState>,
     /// The insertion's status while the flight coasts on to `flight.end_time_s`.
     insertion_status: Option<FlightStatus>,
 }
@@ -405,6 +428,11 @@ impl<'m> Simulation<'m> {
             .collect();
         if let Some(t) = f.end_time_s {
             schedule.push((t, Scheduled::End));
+        }
+        for (g, group) in mission.vehicle.boosters.iter().enumerate() {
+            schedule.push((group.ignition_s, Scheduled::BoosterIgnition(g)));
+            schedule.push((group.burnout_s(), Scheduled::BoosterBurnout(g)));
+            schedule.push((group.jettison_s(), Scheduled::BoosterJettison(g)));
         }
         let ignition_s = crate::dynamics::clock_ignition_s(mission);
         for (k, t) in ignition_s.iter().enumerate().skip(1) {
@@ -467,6 +495,13 @@ impl<'m> Simulation<'m> {
             fixed_mass: crate::vehicle::MassProperties::zero(),
             active_burning: true,
             shutdown_s: vec![f64::INFINITY; mission.vehicle.stages.len()],
+            boosters: vec![
+                crate::dynamics::BoosterState {
+                    attached: true,
+                    burning: true,
+                };
+                mission.vehicle.boosters.len()
+            ],
             ignition_s,
             insertion_status: None,
         };
@@ -500,6 +535,7 @@ impl<'m> Simulation<'m> {
             fixed_mass: self.fixed_mass,
             ignition_s: &self.ignition_s,
             shutdown_s: &self.shutdown_s,
+            boosters: &self.boosters,
         }
     }
 
@@ -516,6 +552,7 @@ impl<'m> Simulation<'m> {
             self.on_pad,
             &self.ignition_s,
             &self.shutdown_s,
+            &self.boosters,
         )
         .fixed_mass;
     }
@@ -945,6 +982,12 @@ impl<'m> Simulation<'m> {
     /// pending burnouts of the stages below are dropped, and k's burnout is scheduled.
     fn ignite(&mut self, k: usize) {
         let below = self.bottom;
+        // Boosters still on stage 1 go with it.
+        if below == 0 {
+            for b in &mut self.boosters {
+                b.attached = false;
+            }
+        }
         self.ignition_s[k] = self.t_s;
         let unburnt = crate::dynamics::propellant_remaining(
             self.mission,
@@ -1020,6 +1063,19 @@ impl<'m> Simulation<'m> {
                     stage: StageNumber::of_index(k),
                 },
             ),
+            Scheduled::BoosterIgnition(g) => {
+                self.record_event(EventKind::BoosterIgnition { group: g + 1 })
+            }
+            Scheduled::BoosterBurnout(g) => {
+                self.boosters[g].burning = false;
+                self.record_event(EventKind::BoosterBurnout { group: g + 1 });
+            }
+            Scheduled::BoosterJettison(g) => {
+                if self.boosters[g].attached && self.bottom == 0 {
+                    self.boosters[g].attached = false;
+                    self.record_event(EventKind::BoosterJettison { group: g + 1 });
+                }
+            }
             Scheduled::End => {
                 self.record_event(EventKind::End);
                 self.status = Some(self.insertion_status.take().unwrap_or(FlightStatus::Ended));

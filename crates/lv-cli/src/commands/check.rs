@@ -38,12 +38,46 @@ pub fn run(path: Option<&Path>) -> Result<()> {
     writeln!(out, "mission   {}  ({source}): valid", m.name)?;
     writeln!(
         out,
-        "GLOW      {:.1} kg = stages {:.1} + payload {:.1} + fairing {:.1}",
+        "GLOW      {:.1} kg = stages {:.1} + payload {:.1} + fairing {:.1}{}",
         v.glow_kg(),
         v.stages.iter().map(|s| s.gross_mass_kg).sum::<f64>(),
         v.payload.mass_kg,
-        v.fairing.as_ref().map_or(0.0, |f| f.properties.mass_kg)
+        v.fairing.as_ref().map_or(0.0, |f| f.properties.mass_kg),
+        if v.boosters.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " + boosters {:.1}",
+                v.boosters
+                    .iter()
+                    .map(|b| f64::from(b.count) * b.gross_mass_kg)
+                    .sum::<f64>()
+            )
+        }
     )?;
+    for (g, b) in v.boosters.iter().enumerate() {
+        writeln!(
+            out,
+            "booster   group {}: {} x {} of {:.1} kg ({:.1} kg propellant, {:.1} kg inert), Isp {:.2} s, {:.2} kN vacuum each at ignition; burns {:.2} to {:.2} s, jettisoned at {:.2} s",
+            g + 1,
+            b.count,
+            b.name,
+            b.gross_mass_kg,
+            b.propulsion.propellant_mass_kg(),
+            b.inert_mass_kg(),
+            b.propulsion.isp_vac_s(),
+            b.propulsion.thrust_n(0.0, 0.0) / 1e3,
+            b.ignition_s,
+            b.burnout_s(),
+            b.jettison_s()
+        )?;
+    }
+    if !v.boosters.is_empty() {
+        writeln!(
+            out,
+            "          (the stage table's stage-1 masses and dv are the core's alone; the boosters ride on stage 1)"
+        )?;
+    }
     writeln!(out)?;
     writeln!(
         out,
@@ -103,8 +137,17 @@ pub fn run(path: Option<&Path>) -> Result<()> {
         // Lift-off thrust-to-weight at the pad's pressure.
         let pad = m.atmosphere.state_at(m.launch_site.alt_m)?;
         let s1 = &v.stages[0];
-        let thrust0 = s1.propulsion.thrust_n(0.0, pad.pressure_pa);
+        let thrust0 = s1.propulsion.thrust_n(0.0, pad.pressure_pa)
+            + v.boosters
+                .iter()
+                .map(|b| b.thrust_n(0.0, pad.pressure_pa))
+                .sum::<f64>();
         let avg = budget[0].average_vacuum_thrust_n
+            + v.boosters
+                .iter()
+                .filter(|b| b.ignition_s == 0.0)
+                .map(|b| b.thrust_n(0.0, 0.0))
+                .sum::<f64>()
             - pad.pressure_pa * s1.propulsion.nozzle_exit_area_m2();
         let weight = v.glow_kg() * lv_core::vehicle::G0_M_S2;
         writeln!(

@@ -348,6 +348,36 @@ pub struct VehicleConfig {
     pub payload: Option<PayloadConfig>,
     /// The payload fairing, if any.
     pub fairing: Option<FairingConfig>,
+    /// `[[vehicle.booster]]`: strap-on booster groups beside stage 1 (none when omitted).
+    #[serde(default)]
+    pub booster: Vec<BoosterConfig>,
+}
+
+/// `[[vehicle.booster]]`: a group of identical strap-on boosters on stage 1.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoosterConfig {
+    /// Name.
+    pub name: String,
+    /// Number of boosters in the group (two or more, spaced evenly around the core).
+    pub count: u32,
+    /// Gross mass of one booster, kg.
+    pub gross_mass_kg: f64,
+    /// Ignition, s after lift-off (0: ground-lit).
+    #[serde(default)]
+    pub ignition_s: f64,
+    /// Jettison this long after burnout, s (0 when neither this nor `jettison_time_s`).
+    pub jettison_after_burnout_s: Option<f64>,
+    /// Jettison at this time after lift-off, s.
+    pub jettison_time_s: Option<f64>,
+    /// Station of each booster's centre of mass above the stage-1 nozzle exit plane, m.
+    pub x_cg_m: f64,
+    /// Distance of each booster's axis from the vehicle's, m.
+    pub radius_m: f64,
+    /// One booster's solid motor.
+    pub motor: Option<MotorConfig>,
+    /// One booster's liquid engines.
+    pub engine: Option<EngineConfig>,
 }
 
 /// `[vehicle.payload]`.

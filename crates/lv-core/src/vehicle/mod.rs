@@ -3,6 +3,7 @@
 
 pub mod aero;
 pub mod aerodynamics;
+pub mod booster;
 pub mod budget;
 pub mod control;
 pub mod liquid;
@@ -15,6 +16,7 @@ pub use aero::{
     AeroCoefficients, AeroGrid, AeroLookup, AeroTable, CoefficientAxes, DampingDerivatives,
 };
 pub use aerodynamics::{AeroLoads, Aerodynamics, DragOnly};
+pub use booster::{BoosterGroup, BoosterJettison};
 pub use budget::StageBudget;
 pub use control::{ControlLimits, TvcKind};
 pub use liquid::{CutoffCondition, LiquidEngine, Throttle};

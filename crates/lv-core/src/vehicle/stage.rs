@@ -182,6 +182,8 @@ pub struct Vehicle {
     pub payload: MassProperties,
     /// Fairing, if any.
     pub fairing: Option<Fairing>,
+    /// Strap-on booster groups, attached to stage 1.
+    pub boosters: Vec<super::BoosterGroup>,
 }
 
 impl Vehicle {
@@ -200,9 +202,15 @@ impl Vehicle {
         n.number() == self.stages.len()
     }
 
-    /// Gross lift-off mass: every stage's gross mass, the payload and the fairing, kg.
+    /// Gross lift-off mass: every stage's and booster's gross mass, the payload and the
+    /// fairing, kg.
     pub fn glow_kg(&self) -> f64 {
         self.stages.iter().map(|s| s.gross_mass_kg).sum::<f64>()
+            + self
+                .boosters
+                .iter()
+                .map(|b| f64::from(b.count) * b.gross_mass_kg)
+                .sum::<f64>()
             + self.payload.mass_kg
             + self.fairing.as_ref().map_or(0.0, |f| f.properties.mass_kg)
     }

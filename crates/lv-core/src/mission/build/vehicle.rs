@@ -7,8 +7,8 @@ use crate::mission::config::*;
 use crate::mission::MissionDocument;
 use crate::vehicle::tables::{parse_mass_table_csv, parse_thrust_shape_csv};
 use crate::vehicle::{
-    Aerodynamics, ControlLimits, DragOnly, Fairing, MassProperties, PropellantGrain, Propulsion,
-    SolidMotor, Stage, StageMassModel, ThrustShape, Vehicle,
+    Aerodynamics, BoosterGroup, BoosterJettison, ControlLimits, DragOnly, Fairing, MassProperties,
+    PropellantGrain, Propulsion, SolidMotor, Stage, StageMassModel, ThrustShape, Vehicle,
 };
 
 pub(super) fn build_vehicle(
@@ -66,11 +66,91 @@ pub(super) fn build_vehicle(
             ));
         }
     }
+    let boosters = v
+        .booster
+        .iter()
+        .enumerate()
+        .map(|(i, b)| build_booster(ck, i, b, doc))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Vehicle {
         stages,
         payload,
         fairing,
+        boosters,
     })
+}
+
+/// `[[vehicle.booster]]` number `i`, beside stage 1.
+fn build_booster(
+    ck: &Checker,
+    i: usize,
+    b: &BoosterConfig,
+    doc: &MissionDocument,
+) -> Result<BoosterGroup, MissionError> {
+    let key = |k: &str| format!("vehicle.booster[{i}].{k}");
+    if !(2..=64).contains(&b.count) {
+        return Err(ck.err(
+            &key("count"),
+            format!(
+                "must be within [2, 64] (a ring about the axis: one booster's off-axis thrust is not modelled), got {}",
+                b.count
+            ),
+        ));
+    }
+    let gross_mass_kg = ck.positive(&key("gross_mass_kg"), b.gross_mass_kg)?;
+    let (propulsion, _) = build_propulsion(
+        ck,
+        b.motor.as_ref(),
+        b.engine.as_ref(),
+        gross_mass_kg,
+        &key,
+        doc,
+    )?;
+    if matches!(propulsion, Propulsion::None) {
+        return Err(ck.err(&key("motor"), "a booster needs a motor or an engine"));
+    }
+    if propulsion
+        .liquid()
+        .is_some_and(|e| e.cutoff_condition.is_some())
+    {
+        return Err(ck.err(
+            &key("engine.cutoff"),
+            "a booster's burn ends at depletion, a time or a residual: not on a condition",
+        ));
+    }
+    let ignition_s = ck.non_negative(&key("ignition_s"), b.ignition_s)?;
+    let jettison = match (b.jettison_after_burnout_s, b.jettison_time_s) {
+        (None, None) => BoosterJettison::AfterBurnout { delay_s: 0.0 },
+        (Some(d), None) => BoosterJettison::AfterBurnout {
+            delay_s: ck.non_negative(&key("jettison_after_burnout_s"), d)?,
+        },
+        (None, Some(t)) => BoosterJettison::AtTime {
+            time_s: ck.positive(&key("jettison_time_s"), t)?,
+        },
+        (Some(_), Some(_)) => {
+            return Err(ck.err(
+                &key("jettison_time_s"),
+                "give jettison_after_burnout_s or jettison_time_s, not both",
+            ))
+        }
+    };
+    let group = BoosterGroup {
+        name: b.name.clone(),
+        count: b.count,
+        gross_mass_kg,
+        propulsion,
+        ignition_s,
+        jettison,
+        x_cg_m: ck.range(&key("x_cg_m"), b.x_cg_m, 0.0, 1e3)?,
+        radius_m: ck.positive(&key("radius_m"), b.radius_m)?,
+    };
+    if group.jettison_s() < group.ignition_s {
+        return Err(ck.err(
+            &key("jettison_time_s"),
+            format!("the group is jettisoned before it ignites at {ignition_s} s"),
+        ));
+    }
+    Ok(group)
 }
 
 pub(super) fn build_stage(
@@ -84,75 +164,14 @@ pub(super) fn build_stage(
     let length_m = ck.positive(&key("length_m"), s.length_m)?;
     let diameter_m = ck.positive(&key("diameter_m"), s.diameter_m)?;
     let gross_mass_kg = ck.positive(&key("gross_mass_kg"), s.gross_mass_kg)?;
-    if s.motor.is_some() && s.engine.is_some() {
-        return Err(ck.err(
-            &key("engine"),
-            "a stage has a solid motor or liquid engines, not both",
-        ));
-    }
-    let (propulsion, quoted_thrust_n) = match s.motor.as_ref().map(|m| (m.kind, m)) {
-        None => match &s.engine {
-            None => (Propulsion::None, None),
-            Some(e) => build_engine(ck, e, gross_mass_kg, &key)?,
-        },
-        Some((MotorKind::Solid, motor)) => {
-            let MotorConfig {
-                propellant_mass_kg,
-                isp_vac_s,
-                burn_time_s,
-                nozzle_exit_area_m2,
-                thrust_shape,
-                quoted_thrust_kn,
-                ..
-            } = motor;
-            let m_p = ck.positive(&key("motor.propellant_mass_kg"), *propellant_mass_kg)?;
-            let isp = ck.positive(&key("motor.isp_vac_s"), *isp_vac_s)?;
-            let t_b = ck.positive(&key("motor.burn_time_s"), *burn_time_s)?;
-            let a_e = ck.non_negative(&key("motor.nozzle_exit_area_m2"), *nozzle_exit_area_m2)?;
-            let shape_key = key("motor.thrust_shape");
-            let shape = match thrust_shape {
-                None => ThrustShape::flat(),
-                Some(ThrustShapeConfig {
-                    tau: Some(tau),
-                    level: Some(level),
-                    csv: None,
-                }) => ThrustShape::new(tau, level).map_err(|e| ck.model(&shape_key, e))?,
-                Some(ThrustShapeConfig {
-                    tau: None,
-                    level: None,
-                    csv: Some(csv),
-                }) => {
-                    let csv_key = format!("{shape_key}.csv");
-                    let text = doc.read_table(&csv_key, csv)?;
-                    parse_thrust_shape_csv(&text)
-                        .map_err(|e| ck.err(&csv_key, format!("{csv}: {}", e.reason)))?
-                }
-                Some(_) => {
-                    return Err(ck.err(
-                        &shape_key,
-                        "give `tau` and `level` together, or `csv` alone",
-                    ))
-                }
-            };
-            if m_p >= gross_mass_kg {
-                return Err(ck.err(
-                    &key("gross_mass_kg"),
-                    format!(
-                        "must exceed the motor's propellant mass ({m_p} kg), got {gross_mass_kg}"
-                    ),
-                ));
-            }
-            let quoted = quoted_thrust_kn
-                .map(|q| {
-                    ck.positive(&key("motor.quoted_thrust_kn"), q)
-                        .map(|q| q * 1000.0)
-                })
-                .transpose()?;
-            let motor = SolidMotor::new(isp, m_p, t_b, a_e, shape)
-                .map_err(|e| ck.model(&key("motor"), e))?;
-            (Propulsion::Solid(motor), quoted)
-        }
-    };
+    let (propulsion, quoted_thrust_n) = build_propulsion(
+        ck,
+        s.motor.as_ref(),
+        s.engine.as_ref(),
+        gross_mass_kg,
+        &key,
+        doc,
+    )?;
     let m_p = propulsion.propellant_mass_kg();
     let mass_model = match &s.mass_model {
         MassModelConfig::Geometry { .. } if propulsion.liquid().is_some() => {
@@ -519,4 +538,85 @@ fn build_engine(
         .map(|q| ck.positive(&k("quoted_thrust_kn"), q).map(|q| q * 1000.0))
         .transpose()?;
     Ok((Propulsion::Liquid(engine), quoted))
+}
+
+/// The propulsion of a stage or a booster: a solid `motor`, liquid `engine`s, or neither;
+/// with the thrust its source quotes (N), a check value.
+fn build_propulsion(
+    ck: &Checker,
+    motor: Option<&MotorConfig>,
+    engine: Option<&EngineConfig>,
+    gross_mass_kg: f64,
+    key: &dyn Fn(&str) -> String,
+    doc: &MissionDocument,
+) -> Result<(Propulsion, Option<f64>), MissionError> {
+    if motor.is_some() && engine.is_some() {
+        return Err(ck.err(
+            &key("engine"),
+            "a stage has a solid motor or liquid engines, not both",
+        ));
+    }
+    Ok(match motor.map(|m| (m.kind, m)) {
+        None => match engine {
+            None => (Propulsion::None, None),
+            Some(e) => build_engine(ck, e, gross_mass_kg, &key)?,
+        },
+        Some((MotorKind::Solid, motor)) => {
+            let MotorConfig {
+                propellant_mass_kg,
+                isp_vac_s,
+                burn_time_s,
+                nozzle_exit_area_m2,
+                thrust_shape,
+                quoted_thrust_kn,
+                ..
+            } = motor;
+            let m_p = ck.positive(&key("motor.propellant_mass_kg"), *propellant_mass_kg)?;
+            let isp = ck.positive(&key("motor.isp_vac_s"), *isp_vac_s)?;
+            let t_b = ck.positive(&key("motor.burn_time_s"), *burn_time_s)?;
+            let a_e = ck.non_negative(&key("motor.nozzle_exit_area_m2"), *nozzle_exit_area_m2)?;
+            let shape_key = key("motor.thrust_shape");
+            let shape = match thrust_shape {
+                None => ThrustShape::flat(),
+                Some(ThrustShapeConfig {
+                    tau: Some(tau),
+                    level: Some(level),
+                    csv: None,
+                }) => ThrustShape::new(tau, level).map_err(|e| ck.model(&shape_key, e))?,
+                Some(ThrustShapeConfig {
+                    tau: None,
+                    level: None,
+                    csv: Some(csv),
+                }) => {
+                    let csv_key = format!("{shape_key}.csv");
+                    let text = doc.read_table(&csv_key, csv)?;
+                    parse_thrust_shape_csv(&text)
+                        .map_err(|e| ck.err(&csv_key, format!("{csv}: {}", e.reason)))?
+                }
+                Some(_) => {
+                    return Err(ck.err(
+                        &shape_key,
+                        "give `tau` and `level` together, or `csv` alone",
+                    ))
+                }
+            };
+            if m_p >= gross_mass_kg {
+                return Err(ck.err(
+                    &key("gross_mass_kg"),
+                    format!(
+                        "must exceed the motor's propellant mass ({m_p} kg), got {gross_mass_kg}"
+                    ),
+                ));
+            }
+            let quoted = quoted_thrust_kn
+                .map(|q| {
+                    ck.positive(&key("motor.quoted_thrust_kn"), q)
+                        .map(|q| q * 1000.0)
+                })
+                .transpose()?;
+            let motor = SolidMotor::new(isp, m_p, t_b, a_e, shape)
+                .map_err(|e| ck.model(&key("motor"), e))?;
+            (Propulsion::Solid(motor), quoted)
+        }
+    })
 }
