@@ -167,7 +167,7 @@ impl NamedParam {
         match self {
             Self::Glow => "kg added to the payload (GLOW changes by the same amount)",
             Self::StageIsp(_) => {
-                "per cent change of vacuum Isp; propellant mass and burn time fixed, thrust scales"
+                "per cent change of vacuum Isp; propellant mass and burn time fixed, thrust scales (liquid engines given by mass flow: thrust fixed, mass flow down)"
             }
             Self::StageThrust(_) => {
                 "per cent change of thrust; propellant and Isp fixed, burn time divided by 1 + change/100"
@@ -247,6 +247,10 @@ impl NamedParam {
             // A liquid stage's engines: Isp, and the thrust at that Isp (the mass flow
             // follows); a solid motor's Isp, and its thrust through the burn time at the
             // same impulse.
+            // Engines given by mass flow: Isp up at the same thrust is the mass flow down.
+            Self::StageIsp(k) if has_engine(doc, k) && !engine_has(doc, k, "isp_vac_s") => {
+                format!("vehicle.stage[{}].engine.mass_flow_kg_s", k.index())
+            }
             Self::StageIsp(k) if has_engine(doc, k) => {
                 format!("vehicle.stage[{}].engine.isp_vac_s", k.index())
             }
@@ -310,6 +314,9 @@ impl NamedParam {
             Self::StageThrust(_) if path.to_string().ends_with("thrust_vac_n") => {
                 ChangeRule::Percent
             }
+            Self::StageIsp(_) if path.to_string().ends_with("mass_flow_kg_s") => {
+                ChangeRule::InversePercent
+            }
             _ => self.change_rule(),
         };
         match rule {
@@ -321,13 +328,24 @@ impl NamedParam {
     }
 }
 
-/// Whether stage `k` of the mission file has liquid engines (`[vehicle.stage.engine]`).
-fn has_engine(doc: &Value, k: StageNumber) -> bool {
+/// Stage `k`'s `[vehicle.stage.engine]` table in the mission file, if it has liquid
+/// engines.
+fn engine_table(doc: &Value, k: StageNumber) -> Option<&Value> {
     doc.get("vehicle")
         .and_then(|v| v.get("stage"))
         .and_then(Value::as_array)
         .and_then(|stages| stages.get(k.index()))
-        .is_some_and(|s| s.get("engine").is_some())
+        .and_then(|s| s.get("engine"))
+}
+
+/// Whether stage `k` of the mission file has liquid engines.
+fn has_engine(doc: &Value, k: StageNumber) -> bool {
+    engine_table(doc, k).is_some()
+}
+
+/// Whether stage `k`'s engines give `field`.
+fn engine_has(doc: &Value, k: StageNumber, field: &str) -> bool {
+    engine_table(doc, k).is_some_and(|e| e.get(field).is_some())
 }
 
 impl<'de> Deserialize<'de> for NamedParam {
@@ -579,6 +597,16 @@ impl fmt::Display for KeyPath {
 /// A key without a suffix (`environment.wind.scale`) has no unit: "".
 pub fn field_unit(key: &str) -> &str {
     let last = key.rsplit('.').next().unwrap_or(key);
+    // The units of two parts (a rate, a ratio) before the one-part ones.
+    const COMPOUND: [&str; 8] = [
+        "kg_s", "kg_m2", "kg_m3", "m3_s2", "j_kg", "rad_s", "deg_s", "m_s2",
+    ];
+    if let Some(unit) = COMPOUND
+        .iter()
+        .find(|u| last.len() > u.len() && last.ends_with(&format!("_{u}")))
+    {
+        return &last[last.len() - unit.len()..];
+    }
     match last.rsplit_once('_') {
         Some((_, unit)) => unit,
         None => "",
@@ -681,6 +709,30 @@ impl Dispersion {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn field_units_of_two_parts_are_read_whole() {
+        assert_eq!(field_unit("vehicle.stage[0].engine.mass_flow_kg_s"), "kg_s");
+        assert_eq!(field_unit("environment.gravity.mu_m3_s2"), "m3_s2");
+        assert_eq!(field_unit("vehicle.stage[0].motor.isp_vac_s"), "s");
+        assert_eq!(field_unit("vehicle.payload.mass_kg"), "kg");
+        assert_eq!(field_unit("environment.wind.scale"), "");
+    }
+
+    #[test]
+    fn a_liquid_stages_isp_by_mass_flow_changes_inversely() {
+        let mut doc: Value = toml::from_str(
+            "[[vehicle.stage]]\nengine = { thrust_vac_n = 1e6, mass_flow_kg_s = 300.0 }",
+        )
+        .unwrap();
+        let isp = Parameter::Named(NamedParam::StageIsp(StageNumber::FIRST));
+        assert_eq!(
+            isp.key_path(&doc).unwrap().to_string(),
+            "vehicle.stage[0].engine.mass_flow_kg_s"
+        );
+        let v = isp.apply(&mut doc, 4.0).unwrap();
+        assert!((v - 300.0 / 1.04).abs() < 1e-12);
+    }
 
     fn doc() -> Value {
         toml::from_str(

@@ -58,7 +58,15 @@ pub(super) fn build_sensitivity(
             let (from, to, steps, key) = match (file, &param) {
                 (Some((_, r, key)), _) => (r.from, r.to, r.steps, key.clone()),
                 (None, Parameter::Named(p)) => {
-                    let (a, b) = p.paper_range();
+                    let (mut a, b) = p.paper_range();
+                    // A coast after burnout cannot be shortened below zero: its default
+                    // range starts at the nominal's negative.
+                    if let Ok(path) = param.key_path(&doc.value) {
+                        if path.to_string().ends_with("burnout_delay_s") {
+                            let nominal = param.nominal(&doc.value).unwrap_or(0.0);
+                            a = a.max(-nominal) + 0.0; // + 0.0: no −0 in the range
+                        }
+                    }
                     (a, b, p.default_steps(), format!("sensitivity.range.{p}"))
                 }
                 (None, Parameter::Path(k)) => {
