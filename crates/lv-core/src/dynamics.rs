@@ -326,23 +326,19 @@ fn stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
     if groups.is_empty() || ctx.bottom_stage != 0 {
         return core;
     }
-    // The attached booster groups, on stage 1.
-    let mut parts = vec![core];
-    for (g, state) in groups.iter().zip(ctx.boosters) {
-        if state.attached {
-            parts.push(match ctx.dof {
-                Dof::Six => g.mass_properties(t_s),
-                Dof::Three => MassProperties {
-                    mass_kg: g.mass_kg(t_s),
-                    ..MassProperties::zero()
-                },
-            });
-        }
-    }
+    // The attached booster groups, on stage 1 (added one at a time: no allocation in the
+    // derivative).
+    let attached = groups
+        .iter()
+        .zip(ctx.boosters)
+        .filter(|(_, state)| state.attached)
+        .map(|(g, _)| g);
     match ctx.dof {
-        Dof::Six => MassProperties::combine(&parts),
+        Dof::Six => attached.fold(core, |total, g| {
+            MassProperties::combine(&[total, g.mass_properties(t_s)])
+        }),
         Dof::Three => MassProperties {
-            mass_kg: parts.iter().map(|p| p.mass_kg).sum(),
+            mass_kg: attached.fold(core.mass_kg, |m, g| m + g.mass_kg(t_s)),
             ..core
         },
     }

@@ -963,12 +963,12 @@ impl<'m> Simulation<'m> {
         self.shutdown_s[k] = self.t_s;
         self.schedule
             .retain(|e| !matches!(e.1, Scheduled::Burnout(j) if j == k));
-        let left_kg = self.mission.vehicle.stages[k]
-            .propulsion
-            .propellant_mass_kg()
-            - self.mission.vehicle.stages[k]
-                .propulsion
-                .propellant_burned_kg(self.t_s - self.ignition_s[k]);
+        let left_kg = crate::dynamics::propellant_remaining(
+            self.mission,
+            &self.ignition_s,
+            &self.shutdown_s,
+            self.t_s,
+        )[k];
         self.engine_stopped(
             k,
             EventKind::Cutoff {
