@@ -117,6 +117,8 @@ ignition_s = 0.0
 jettison_time_s = 100.0
 x_cg_m = 2.0
 radius_m = 1.2
+length_m = 4.0
+diameter_m = 0.4
 [vehicle.booster.motor]
 type = "solid"
 propellant_mass_kg = 250.0

@@ -15,6 +15,16 @@ use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use serde::Serialize;
 
+/// The bodies whose falls each case flies: every droppable body of `mission` when
+/// `impacts`, none otherwise.
+fn study_bodies(mission: &Mission, impacts: bool) -> PyResult<Vec<String>> {
+    if !impacts {
+        return Ok(Vec::new());
+    }
+    let m = mission.doc.build().map_err(crate::errors::from_mission)?;
+    Ok(lv_core::impact::droppable_bodies(&m))
+}
+
 /// The executor's settings: the model of `dof`, `threads` workers (0: one per core).
 fn executor_options(dof: u8, threads: usize) -> PyResult<ExecutorOptions> {
     Ok(ExecutorOptions {
@@ -33,15 +43,21 @@ fn checked_parameter(mission: &Mission, name: &str) -> PyResult<Parameter> {
     Ok(p)
 }
 
-/// Runs `source`'s cases `first..` and returns `header` (when given) and one line per case
-/// made by `row` from the record and the nominal's insertion (case 0's, flown here when
-/// `first` > 0).
+/// How a study's cases run: the executor's settings, and the bodies whose falls are flown.
+struct Runs {
+    options: ExecutorOptions,
+    bodies: Vec<String>,
+}
+
+/// Runs `source`'s cases `first..` as `runs` says, and returns `header` (when given) and one
+/// line per case made by `row` from the record and the nominal's insertion (case 0's, flown
+/// here when `first` > 0).
 fn run_to_text<S: CaseSource, T: Serialize>(
     py: Python<'_>,
     mission: &Mission,
     source: &S,
     first: usize,
-    options: ExecutorOptions,
+    runs: Runs,
     header: Option<Vec<String>>,
     row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> T + Send + Sync,
 ) -> PyResult<String> {
@@ -56,8 +72,10 @@ fn run_to_text<S: CaseSource, T: Serialize>(
             doc,
             source,
             first,
-            options,
-            &OpenLoop,
+            runs.options,
+            &OpenLoop {
+                impacts: runs.bodies,
+            },
             hooks,
             |r, nominal| Ok(text.serialize(row(r, nominal))?),
         )
@@ -69,9 +87,10 @@ fn run_to_text<S: CaseSource, T: Serialize>(
 
 /// `sweep.csv` of a one-at-a-time sweep of `param` (a name from `Mission.params()` or a
 /// key path) over `deltas` (changes from nominal in its unit; default: the mission's range
-/// for a named parameter), the nominal first.
+/// for a named parameter), the nominal first; with `impacts`, each case's dropped bodies
+/// flown to the ground (the `impact_<body>_*` columns).
 #[pyfunction]
-#[pyo3(signature = (mission, param, deltas = None, dof = 6, threads = 0))]
+#[pyo3(signature = (mission, param, deltas = None, dof = 6, threads = 0, impacts = false))]
 pub fn sweep_csv(
     py: Python<'_>,
     mission: &Mission,
@@ -79,6 +98,7 @@ pub fn sweep_csv(
     deltas: Option<Vec<f64>>,
     dof: u8,
     threads: usize,
+    impacts: bool,
 ) -> PyResult<String> {
     let options = executor_options(dof, threads)?;
     let source = &mission.doc.source_name;
@@ -115,23 +135,27 @@ pub fn sweep_csv(
         ));
     }
     let cases = oat_cases(&[(p, deltas)]);
+    let bodies = study_bodies(mission, impacts)?;
+    let n_bodies = bodies.len();
+    let columns = sweep_columns(&bodies);
     run_to_text(
         py,
         mission,
         &cases,
         0,
-        options,
-        Some(sweep_columns()),
-        sweep_row,
+        Runs { options, bodies },
+        Some(columns),
+        move |r, nominal| sweep_row(r, nominal, n_bodies),
     )
 }
 
 /// `mc.csv` rows of samples `first..end` (0 is the nominal; `end` default: samples + 1)
 /// of a Monte Carlo of `samples` samples drawn with `seed` from the mission's
 /// `[dispersions]`; with the header line when `header`. Sample i depends on (seed, i)
-/// alone, so chunks put end to end are the whole file.
+/// alone, so chunks put end to end are the whole file. With `impacts`, each sample's
+/// dropped bodies are flown to the ground (the `impact_<body>_*` columns).
 #[pyfunction]
-#[pyo3(signature = (mission, samples, seed, first = 0, end = None, header = true, dof = 6, threads = 0))]
+#[pyo3(signature = (mission, samples, seed, first = 0, end = None, header = true, dof = 6, threads = 0, impacts = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_csv(
     py: Python<'_>,
@@ -143,6 +167,7 @@ pub fn monte_carlo_csv(
     header: bool,
     dof: u8,
     threads: usize,
+    impacts: bool,
 ) -> PyResult<String> {
     let options = executor_options(dof, threads)?;
     let source = &mission.doc.source_name;
@@ -171,9 +196,12 @@ pub fn monte_carlo_csv(
         seed,
         samples: end.saturating_sub(1),
     };
+    let bodies = study_bodies(mission, impacts)?;
+    let n_bodies = bodies.len();
+    let columns = mc_columns(&study.dispersions, &bodies);
     if end == 0 {
         return Ok(if header {
-            header_line(&mc_columns(&study.dispersions)) + "\n"
+            header_line(&columns) + "\n"
         } else {
             String::new()
         });
@@ -184,9 +212,9 @@ pub fn monte_carlo_csv(
         mission,
         &study,
         first,
-        options,
-        header.then(|| mc_columns(&study.dispersions)),
-        move |r, nominal| mc_row(r, nominal, n_params),
+        Runs { options, bodies },
+        header.then_some(columns),
+        move |r, nominal| mc_row(r, nominal, n_params, n_bodies),
     )
 }
 

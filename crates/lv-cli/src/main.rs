@@ -46,6 +46,10 @@ enum Command {
         /// Also draw the figures (SVG and PNG) into the output folder, as `lvs plot`.
         #[arg(long)]
         plot: bool,
+        /// Also write each dropped body's fall as DIR/fall_<body>.csv (the trajectory
+        /// columns, in mission time).
+        #[arg(long)]
+        fall_trajectories: bool,
     },
     /// One-at-a-time sensitivity sweep (the paper's Section 4): writes sweep.csv.
     #[command(after_help = error::EXIT_CODES_HELP)]
@@ -101,6 +105,14 @@ enum Command {
         #[arg(long)]
         mission: Option<PathBuf>,
     },
+    /// Write DIR/lvs.geojson and DIR/lvs.kml: the ground track, the IIP track and the impact
+    /// points of a flight, and a Monte Carlo's impact points and dispersion ellipses
+    /// (`lvs mc --impacts`), for QGIS, web maps and Google Earth.
+    #[command(after_help = error::EXIT_CODES_HELP)]
+    Export {
+        /// The folder `lvs run` or `lvs mc` wrote.
+        dir: PathBuf,
+    },
     /// Report the Earth models at the launch site.
     #[command(after_help = error::EXIT_CODES_HELP)]
     Site {
@@ -143,7 +155,8 @@ fn main() -> ExitCode {
             out,
             set,
             plot,
-        } => commands::run::run(mission.as_deref(), dof, &out, &set, plot),
+            fall_trajectories,
+        } => commands::run::run(mission.as_deref(), dof, &out, &set, plot, fall_trajectories),
         Command::Site { mission } => commands::site::run(mission.as_deref()),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Mc {
@@ -157,6 +170,7 @@ fn main() -> ExitCode {
         Command::Check { mission } => commands::check::run(mission.as_deref()),
         Command::Plot { dir, mission } => commands::plot::run(&dir, mission.as_deref()),
         Command::Report { dir, mission } => commands::plot::report(&dir, mission.as_deref()),
+        Command::Export { dir } => commands::export::run(&dir),
         Command::Verify { suite, out } => commands::verify::run(&suite, &out),
         Command::Params { mission } => commands::params::run(mission.as_deref()),
         Command::Atmosphere {

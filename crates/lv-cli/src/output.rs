@@ -3,6 +3,8 @@
 //! themselves (trajectory CSV, summary JSON) are `lv_sens::flight_output`'s, shared with
 //! Python.
 
+pub mod gis;
+pub mod impact_dispersion;
 pub mod mc_summary;
 
 use anyhow::{Context, Result};
@@ -55,6 +57,11 @@ impl StudyTable {
             headers,
             rows,
         })
+    }
+
+    /// The column names.
+    pub fn headers(&self) -> &[String] {
+        &self.headers
     }
 
     /// The column's text, row by row.

@@ -241,6 +241,96 @@ fn run_flies_and_writes_whole_outputs() {
 }
 
 #[test]
+fn export_of_a_folder_without_results_is_bad_input() {
+    let dir = temp_dir("export-empty");
+    std::fs::create_dir_all(dir.join("empty")).unwrap();
+    let out = common::lvs_in(&dir, &["export", "empty"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nothing to export"));
+    assert!(!dir.join("empty/lvs.kml").exists() && !dir.join("empty/lvs.geojson").exists());
+}
+
+#[test]
+fn fall_trajectories_run_in_mission_time_from_the_separation_to_the_impact() {
+    let dir = temp_dir("falls");
+    let out = common::lvs_in(
+        &dir,
+        &["run", "--dof", "3", "--out", "o", "--fall-trajectories"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let vehicle = std::fs::read_to_string(dir.join("o/trajectory.csv")).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("o/summary.json")).unwrap())
+            .unwrap();
+    let cells = |line: &str| line.split(',').map(str::to_string).collect::<Vec<_>>();
+    let header = cells(vehicle.lines().next().unwrap());
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for fall in summary["impacts"].as_array().unwrap() {
+        let body = fall["body"].as_str().unwrap();
+        let text = std::fs::read_to_string(dir.join(format!("o/fall_{body}.csv"))).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(cells(lines.next().unwrap()), header, "{body}");
+        let rows: Vec<Vec<String>> = lines.map(cells).collect();
+        let number = |row: &[String], name: &str| row[at(name)].parse::<f64>().unwrap();
+        let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+        // It starts where and when the body left: the vehicle's row at that time.
+        let t_sep = fall["separation_t_s"].as_f64().unwrap();
+        assert_eq!(number(first, "t_s"), t_sep, "{body}");
+        let at_separation = vehicle
+            .lines()
+            .skip(1)
+            .map(cells)
+            .filter(|r| number(r, "t_s") == t_sep)
+            .last()
+            .unwrap();
+        // (The fall starts from the separation state passed through geodetic coordinates
+        // and the local NED frame: equal to rounding.)
+        for (c, tolerance) in [
+            ("x_ecef_m", 1e-5),
+            ("y_ecef_m", 1e-5),
+            ("z_ecef_m", 1e-5),
+            ("vx_ecef_mps", 1e-8),
+            ("vy_ecef_mps", 1e-8),
+            ("vz_ecef_mps", 1e-8),
+        ] {
+            let d = number(first, c) - number(&at_separation, c);
+            assert!(d.abs() < tolerance, "{body} {c}: {d}");
+        }
+        // It ends on the ground where impacts.csv says, at its time.
+        assert_eq!(
+            number(last, "t_s"),
+            fall["end_t_s"].as_f64().unwrap(),
+            "{body}"
+        );
+        assert_eq!(
+            number(last, "lat_deg"),
+            fall["lat_deg"].as_f64().unwrap(),
+            "{body}"
+        );
+        assert_eq!(
+            number(last, "lon_deg"),
+            fall["lon_deg"].as_f64().unwrap(),
+            "{body}"
+        );
+        assert!(number(last, "alt_geodetic_m").abs() < 1e-3, "{body}");
+        // Its IIP columns are on the mission's clock: the first row's is the separation
+        // state's, as impacts.csv has it.
+        assert!(
+            (number(first, "iip_lat_deg") - fall["iip_lat_deg"].as_f64().unwrap()).abs() < 1e-9
+        );
+        let iip_t_s = t_sep + number(first, "iip_time_s");
+        assert!(
+            (iip_t_s - fall["iip_t_s"].as_f64().unwrap()).abs() < 1e-6,
+            "{body}"
+        );
+    }
+}
+
+#[test]
 fn run_set_changes_the_mission_and_rejects_nonsense() {
     let dir = temp_dir("set");
     let out = common::lvs_in(

@@ -66,6 +66,58 @@ fn monte_carlo_is_the_same_bytes_on_one_two_and_four_threads() {
 }
 
 #[test]
+fn impact_dispersions_and_their_gis_files_are_the_same_bytes_on_one_and_two_threads() {
+    let dir = temp_dir("mc-impacts-threads");
+    let mut files = Vec::new();
+    for threads in ["1", "2"] {
+        let out = format!("t{threads}");
+        let args = [
+            "mc",
+            "--samples",
+            "16",
+            "--seed",
+            "4",
+            "--dof",
+            "3",
+            "--impacts",
+        ];
+        let mut all: Vec<&str> = args.to_vec();
+        all.extend(["--threads", threads, "--out", &out]);
+        ok(&lvs_in(&dir, &all));
+        ok(&lvs_in(&dir, &["export", &out]));
+        let names = ["mc.csv", "mc_summary.json", "lvs.geojson", "lvs.kml"];
+        files.push(names.map(|n| read(&dir.join(&out).join(n))));
+    }
+    assert_eq!(files[0], files[1]);
+    let [csv, summary, geojson, kml] = &files[0];
+    let header = csv.lines().next().unwrap();
+    for body in ["stage1", "stage2", "stage3", "fairing"] {
+        for field in ["status", "t_s", "lat_deg", "lon_deg", "v_mps"] {
+            assert!(
+                header.contains(&format!("impact_{body}_{field}")),
+                "{header}"
+            );
+        }
+    }
+    let summary: serde_json::Value = serde_json::from_str(summary).unwrap();
+    let stage1 = &summary["impacts"]["stage1"];
+    assert_eq!(stage1["impacts"], 16);
+    let c97 = &stage1["ellipses"]["containment_97"];
+    assert!(c97["fraction_inside"].as_f64().unwrap() >= 0.97);
+    assert_eq!(c97["outline_lat_lon_deg"].as_array().unwrap().len(), 49);
+    // The GeoJSON reads back with the geojson crate: each body's samples and ellipses.
+    let collection: geojson::FeatureCollection = geojson.parse().unwrap();
+    let kinds: Vec<String> = collection
+        .features
+        .iter()
+        .map(|f| f.property("kind").unwrap().as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(kinds.iter().filter(|k| *k == "mc_impacts").count(), 4);
+    assert_eq!(kinds.iter().filter(|k| *k == "ellipse").count(), 16);
+    assert!(kml.starts_with("<?xml") && kml.contains("<Polygon>"));
+}
+
+#[test]
 fn a_longer_monte_carlo_starts_with_the_samples_of_a_shorter_one() {
     let dir = temp_dir("mc-prefix");
     for (n, out) in [("6", "short"), ("10", "long")] {

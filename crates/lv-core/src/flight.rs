@@ -223,7 +223,8 @@ impl FlightEvent {
 /// jettison), with the state it left with: what [`crate::impact`] flies to the ground.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DroppedBody {
-    /// Its name in the outputs: `stage1`, `stage2`, …, `fairing`.
+    /// Its name in the outputs: `stage1`, `stage2`, …, `fairing`, `booster1` (one booster of
+    /// group 1), ….
     pub name: String,
     /// Mission time of the separation, s.
     pub t_s: f64,
@@ -1454,6 +1455,12 @@ impl<'m> Simulation<'m> {
             Scheduled::BoosterJettison(g) => {
                 if self.boosters[g].attached && self.bottom == 0 {
                     self.boosters[g].attached = false;
+                    // One of the group's boosters, for all of them: they leave together
+                    // from (nearly) the same point (their spread is not modelled).
+                    let b = &self.mission.vehicle.boosters[g];
+                    let mass = b.mass_kg(self.t_s) / f64::from(b.count);
+                    let (size, drag) = ((b.length_m, b.diameter_m), b.spent_drag);
+                    self.drop_body(format!("booster{}", g + 1), mass, size, drag);
                     self.record_event(EventKind::BoosterJettison { group: g + 1 });
                 }
             }

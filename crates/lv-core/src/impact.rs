@@ -66,6 +66,31 @@ pub struct Fall {
     pub flight: Flight,
 }
 
+impl Fall {
+    /// The fall's flight in the mission's time (its rows, events and peaks shifted by the
+    /// separation time) over the mission's planet, so that its trajectory file reads like
+    /// the vehicle's: the same clock, the same Earth angle at each time.
+    pub fn flight_in_mission_time(&self, mission: &Mission) -> Flight {
+        let dt = self.separation_t_s;
+        let mut f = self.flight.clone();
+        for r in &mut f.rows {
+            r.t_s += dt;
+        }
+        for e in &mut f.events {
+            e.t_s += dt;
+        }
+        for peak in [
+            &mut f.max_qbar,
+            &mut f.max_axial_accel_g,
+            &mut f.max_qalpha_pa_rad,
+        ] {
+            peak.1 += dt;
+        }
+        f.planet = Planet::of(mission);
+        f
+    }
+}
+
 /// The mission that flies `body` on its own from its separation.
 pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
     let shape = mission.shape;
@@ -178,6 +203,23 @@ pub fn fall(mission: &Mission, body: &DroppedBody) -> Fall {
         ),
         flight,
     }
+}
+
+/// The names of the bodies a flight of `mission` can drop, in a fixed order (the stages
+/// below the last, bottom up, then the fairing): the bodies a study's impact columns are
+/// kept for, whether or not a case's flight got as far as dropping each.
+pub fn droppable_bodies(mission: &Mission) -> Vec<String> {
+    let stages = mission.vehicle.stages.len();
+    (0..stages.saturating_sub(1))
+        .map(|k| format!("stage{}", k + 1))
+        .chain(
+            mission
+                .vehicle
+                .fairing
+                .as_ref()
+                .map(|_| "fairing".to_string()),
+        )
+        .collect()
 }
 
 /// The falls of everything `flight` dropped, in the order they left.

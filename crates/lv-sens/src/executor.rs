@@ -75,16 +75,28 @@ pub trait CaseRunner: Sync {
     fn run(&self, doc: &MissionDocument, case: &Case, dof: Dof) -> (Self::Record, Option<Flight>);
 }
 
-/// Each case flown once, as given.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct OpenLoop;
+/// Each case flown once, as given; with `impacts`, the bodies it dropped flown to the
+/// ground as well ([`crate::record::BodyImpact::all`]).
+#[derive(Debug, Clone, Default)]
+pub struct OpenLoop {
+    /// The bodies whose falls are flown (`lv_core::impact::droppable_bodies` of the
+    /// nominal; empty: none).
+    pub impacts: Vec<String>,
+}
+
+impl OpenLoop {
+    /// Cases flown without their falls.
+    pub const NO_FALLS: Self = Self {
+        impacts: Vec::new(),
+    };
+}
 
 impl CaseRunner for OpenLoop {
     type Record = CaseRecord;
 
     fn run(&self, doc: &MissionDocument, case: &Case, dof: Dof) -> (CaseRecord, Option<Flight>) {
         match case_document(doc, case) {
-            Ok((d, values)) => fly_document(&d, case, values, dof),
+            Ok((d, values)) => fly_document(&d, case, values, dof, &self.impacts),
             Err(record) => (*record, None),
         }
     }
@@ -92,7 +104,7 @@ impl CaseRunner for OpenLoop {
 
 /// Runs one case: apply its changes to a copy of the document, build, fly.
 pub fn run_case(doc: &MissionDocument, case: &Case, dof: Dof) -> CaseRecord {
-    OpenLoop.run(doc, case, dof).0
+    OpenLoop::NO_FALLS.run(doc, case, dof).0
 }
 
 /// The case's document (a copy of `doc` with its changes) and the changed fields' values,
@@ -118,11 +130,13 @@ fn fly_document(
     case: &Case,
     values: Vec<f64>,
     dof: Dof,
+    impacts: &[String],
 ) -> (CaseRecord, Option<Flight>) {
     match d.build() {
         Ok(m) => {
             let f = fly(&m, FlightOptions { dof });
-            let record = case_record(case, values, &f, m.target);
+            let mut record = case_record(case, values, &f, m.target);
+            record.impacts = crate::record::BodyImpact::all(&m, &f, impacts);
             (record, Some(f))
         }
         Err(e) => (invalid(case, e.to_string()), None),
@@ -153,6 +167,7 @@ pub fn invalid(case: &Case, reason: String) -> CaseRecord {
         insertion: None,
         loads: None,
         target: None,
+        impacts: Vec::new(),
     }
 }
 
@@ -170,7 +185,15 @@ pub fn run_cases<S: CaseSource + ?Sized>(
     hooks: Hooks,
     sink: impl FnMut(&CaseRecord) -> io::Result<()>,
 ) -> Result<(), ExecutorError> {
-    run_cases_with(doc, source, first, options, &OpenLoop, hooks, sink)
+    run_cases_with(
+        doc,
+        source,
+        first,
+        options,
+        &OpenLoop::NO_FALLS,
+        hooks,
+        sink,
+    )
 }
 
 /// [`run_cases_with`], handing `sink` each record together with the nominal's insertion,

@@ -219,6 +219,116 @@ pub struct CaseRecord {
     pub loads: Option<Loads>,
     /// Target orbit and injection accuracy limits, for `within_limits`.
     pub target: Option<Target>,
+    /// Where each droppable body came down, in the study's body order
+    /// (`lv_core::impact::droppable_bodies`), when the study flies the falls; empty
+    /// otherwise, and for a case that did not fly.
+    pub impacts: Vec<BodyImpact>,
+}
+
+/// How one droppable body of a case ended, as the study files report it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyImpact {
+    /// `impact`, `stays_up`, `diverged` (its fall), or `not_dropped` (the flight ended
+    /// with it still on).
+    pub status: &'static str,
+    /// Mission time of the impact (of the fall's end otherwise), s; NaN when not dropped.
+    pub t_s: f64,
+    /// Geodetic latitude of the fall's end, deg.
+    pub lat_deg: f64,
+    /// Longitude of the fall's end, deg.
+    pub lon_deg: f64,
+    /// Earth-relative speed at the end, m/s.
+    pub v_mps: f64,
+}
+
+impl BodyImpact {
+    /// A body the flight did not drop.
+    pub const NOT_DROPPED: Self = Self {
+        status: "not_dropped",
+        t_s: f64::NAN,
+        lat_deg: f64::NAN,
+        lon_deg: f64::NAN,
+        v_mps: f64::NAN,
+    };
+
+    /// The record of a fall.
+    pub fn of(fall: &lv_core::impact::Fall) -> Self {
+        Self {
+            status: fall.status.name(),
+            t_s: fall.end_t_s,
+            lat_deg: fall.end.lat_rad.to_degrees(),
+            lon_deg: fall.end.lon_rad.to_degrees(),
+            v_mps: fall.end_v_rel_mps,
+        }
+    }
+
+    /// Each of `bodies` flown from `flight` to the ground (or [`Self::NOT_DROPPED`]).
+    pub fn all(mission: &lv_core::model::Mission, flight: &Flight, bodies: &[String]) -> Vec<Self> {
+        bodies
+            .iter()
+            .map(|name| {
+                flight
+                    .dropped
+                    .iter()
+                    .find(|b| &b.name == name)
+                    .map_or(Self::NOT_DROPPED, |b| {
+                        Self::of(&lv_core::impact::fall(mission, b))
+                    })
+            })
+            .collect()
+    }
+}
+
+/// The impact columns of one body (all empty for a case that did not fly).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ImpactCells {
+    status: &'static str,
+    t_s: Num,
+    lat_deg: Num,
+    lon_deg: Num,
+    v_mps: Num,
+}
+
+impl ImpactCells {
+    /// The cells of `i`.
+    pub fn of(i: Option<&BodyImpact>) -> Self {
+        match i {
+            Some(i) => Self {
+                status: i.status,
+                t_s: Num(i.t_s),
+                lat_deg: Num(i.lat_deg),
+                lon_deg: Num(i.lon_deg),
+                v_mps: Num(i.v_mps),
+            },
+            None => Self {
+                status: "",
+                t_s: Num(f64::NAN),
+                lat_deg: Num(f64::NAN),
+                lon_deg: Num(f64::NAN),
+                v_mps: Num(f64::NAN),
+            },
+        }
+    }
+
+    /// The cells of `r`'s `n_bodies` bodies.
+    pub fn all(r: &CaseRecord, n_bodies: usize) -> Vec<Self> {
+        (0..n_bodies).map(|k| Self::of(r.impacts.get(k))).collect()
+    }
+}
+
+/// The impact columns of a study that flies the falls of `bodies`:
+/// `impact_<body>_status`, `_t_s`, `_lat_deg`, `_lon_deg`, `_v_mps` per body.
+pub fn impact_columns(bodies: &[String]) -> Vec<String> {
+    let fields = header(&ImpactCells::of(None));
+    bodies
+        .iter()
+        .flat_map(|b| fields.iter().map(move |f| impact_column(b, f)))
+        .collect()
+}
+
+/// The column of `field` (`lat_deg`, say) of `body`'s impact.
+pub fn impact_column(body: &str, field: &str) -> String {
+    format!("impact_{body}_{field}")
 }
 
 /// The largest aerodynamic loads of a flight, as the study files report them.
@@ -290,6 +400,7 @@ impl CaseRecord {
             insertion: InsertionRecord::from_flight(f),
             loads: Some(Loads::of(f)),
             target,
+            impacts: Vec::new(),
         }
     }
 }
@@ -412,12 +523,14 @@ struct SweepCase {
     status: CaseStatus,
 }
 
-/// One `sweep.csv` row (empty cells where there is no value).
+/// One `sweep.csv` row (empty cells where there is no value), then the impact cells of a
+/// study that flies the falls.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SweepRow(SweepCase, ResultCells);
+pub struct SweepRow(SweepCase, ResultCells, Vec<ImpactCells>);
 
-/// One `sweep.csv` row of `r`, compared with the nominal's insertion.
-pub fn sweep_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> SweepRow {
+/// One `sweep.csv` row of `r`, compared with the nominal's insertion, with the impact cells
+/// of the study's `n_bodies` bodies (none when it does not fly the falls).
+pub fn sweep_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_bodies: usize) -> SweepRow {
     SweepRow(
         SweepCase {
             case: r.index,
@@ -427,11 +540,13 @@ pub fn sweep_row(r: &CaseRecord, nominal: Option<&InsertionRecord>) -> SweepRow 
             status: r.status,
         },
         ResultCells::of(r, nominal),
+        ImpactCells::all(r, n_bodies),
     )
 }
 
-/// Header of `sweep.csv`: the fields of [`SweepRow`].
-pub fn sweep_columns() -> Vec<String> {
+/// Header of `sweep.csv`: the fields of [`SweepRow`], then the impact columns of `bodies`
+/// (empty when the study does not fly the falls).
+pub fn sweep_columns(bodies: &[String]) -> Vec<String> {
     let nominal = CaseRecord {
         index: 0,
         label: String::new(),
@@ -442,8 +557,12 @@ pub fn sweep_columns() -> Vec<String> {
         insertion: None,
         loads: None,
         target: None,
+        impacts: Vec::new(),
     };
-    header(&sweep_row(&nominal, None))
+    header(&sweep_row(&nominal, None, 0))
+        .into_iter()
+        .chain(impact_columns(bodies))
+        .collect()
 }
 
 /// The columns of an `mc.csv` row before its drawn changes.
@@ -454,12 +573,18 @@ struct McCase {
 }
 
 /// One `mc.csv` row: the sample, its status, its drawn changes (in the dispersions'
-/// order), then its results.
+/// order), its results, then the impact cells of a study that flies the falls.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct McRow(McCase, Vec<Num>, ResultCells);
+pub struct McRow(McCase, Vec<Num>, ResultCells, Vec<ImpactCells>);
 
-/// One `mc.csv` row of `r` with `n_params` drawn changes (zeros for the nominal, sample 0).
-pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize) -> McRow {
+/// One `mc.csv` row of `r` with `n_params` drawn changes (zeros for the nominal, sample 0)
+/// and the impact cells of the study's `n_bodies` bodies.
+pub fn mc_row(
+    r: &CaseRecord,
+    nominal: Option<&InsertionRecord>,
+    n_params: usize,
+    n_bodies: usize,
+) -> McRow {
     McRow(
         McCase {
             sample: r.index,
@@ -469,12 +594,14 @@ pub fn mc_row(r: &CaseRecord, nominal: Option<&InsertionRecord>, n_params: usize
             .map(|j| Num(r.deltas.get(j).copied().unwrap_or(0.0)))
             .collect(),
         ResultCells::of(r, nominal),
+        ImpactCells::all(r, n_bodies),
     )
 }
 
 /// Header of `mc.csv`: `sample,status`, one column per dispersed parameter, then the
-/// insertion record, the deltas from the nominal, `within_limits` and `reason`.
-pub fn mc_columns(dispersions: &[Dispersion]) -> Vec<String> {
+/// insertion record, the deltas from the nominal, `within_limits`, the loads, `reason`,
+/// and the impact columns of `bodies` (none when the study does not fly the falls).
+pub fn mc_columns(dispersions: &[Dispersion], bodies: &[String]) -> Vec<String> {
     header(&McCase {
         sample: 0,
         status: CaseStatus::Invalid,
@@ -482,6 +609,7 @@ pub fn mc_columns(dispersions: &[Dispersion]) -> Vec<String> {
     .into_iter()
     .chain(dispersions.iter().map(Dispersion::column_name))
     .chain(ResultCells::columns())
+    .chain(impact_columns(bodies))
     .collect()
 }
 
@@ -530,6 +658,7 @@ mod tests {
             }),
             loads: None,
             target: Some(target),
+            impacts: Vec::new(),
         };
         let within = |status, perigee| {
             deltas(&case(status, perigee), &nominal)
@@ -542,7 +671,7 @@ mod tests {
         assert!(!within(CaseStatus::Suborbital, 741.3e3));
         // The row says so too.
         let case = case(CaseStatus::Suborbital, 741.3e3);
-        let row = crate::table::row_line(&sweep_row(&case, Some(&nominal))).unwrap();
+        let row = crate::table::row_line(&sweep_row(&case, Some(&nominal), 0)).unwrap();
         assert!(
             row.contains(",suborbital,") && row.contains(",false,"),
             "{row}"
@@ -560,7 +689,7 @@ mod tests {
     #[test]
     fn the_study_columns_are_the_files_and_the_insertion_cells_follow_values() {
         assert_eq!(
-            sweep_columns().join(","),
+            sweep_columns(&[]).join(","),
             "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,\
              v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,\
              apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,\
@@ -631,10 +760,11 @@ mod tests {
             insertion: None,
             loads: None,
             target: None,
+            impacts: Vec::new(),
         };
-        let line = crate::table::row_line(&sweep_row(&r, None)).unwrap();
+        let line = crate::table::row_line(&sweep_row(&r, None, 0)).unwrap();
         let cells = read_cells(&line);
-        assert_eq!(cells.len(), sweep_columns().len(), "{line}");
+        assert_eq!(cells.len(), sweep_columns(&[]).len(), "{line}");
         assert_eq!(cells[0], "7");
         assert_eq!(cells[2], "1");
         assert_eq!(cells[3], "");

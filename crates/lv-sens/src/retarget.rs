@@ -90,6 +90,8 @@ impl AsRef<CaseRecord> for RetargetRecord {
 pub struct Retarget<'a> {
     /// The problem, made from the nominal mission.
     pub problem: &'a TargetingProblem,
+    /// The bodies whose falls are flown from the case as given (empty: none).
+    pub impacts: &'a [String],
 }
 
 impl CaseRunner for Retarget<'_> {
@@ -139,7 +141,9 @@ impl CaseRunner for Retarget<'_> {
         });
         let open_loop_flight =
             first.unwrap_or_else(|| fly(&mission, FlightOptions { dof: problem.dof }));
-        let open_loop = case_record(case, values, &open_loop_flight, mission.target);
+        let mut open_loop = case_record(case, values, &open_loop_flight, mission.target);
+        open_loop.impacts =
+            crate::record::BodyImpact::all(&mission, &open_loop_flight, self.impacts);
         let nominal: Vec<f64> = problem.free.iter().map(|f| f.start).collect();
         let changes = |x: &[f64]| x.iter().zip(&nominal).map(|(v, s)| v - s).collect();
         let retargeted = match result {
@@ -265,9 +269,10 @@ pub struct RetargetRow<B>(pub B, pub RetargetCells);
 pub fn retarget_row(
     r: &RetargetRecord,
     nominal: Option<&InsertionRecord>,
+    n_bodies: usize,
 ) -> RetargetRow<SweepRow> {
     RetargetRow(
-        sweep_row(&r.open_loop, nominal),
+        sweep_row(&r.open_loop, nominal, n_bodies),
         retarget_cells(&r.retargeted),
     )
 }

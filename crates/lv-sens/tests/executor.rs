@@ -27,7 +27,7 @@ fn sweep_csv(sweeps: &[(Parameter, Vec<f64>)], threads: usize) -> (String, Vec<C
             if r.index == 0 {
                 nominal = r.insertion;
             }
-            csv.push_str(&row_line(&sweep_row(r, nominal.as_ref())).unwrap());
+            csv.push_str(&row_line(&sweep_row(r, nominal.as_ref(), 0)).unwrap());
             csv.push('\n');
             records.push(r.clone());
             Ok(())

@@ -280,13 +280,18 @@ def sweep(
     *,
     dof: int = 6,
     threads: int | None = None,
+    impacts: bool = False,
 ) -> pd.DataFrame:
     """One-at-a-time sweep of ``param`` (a name from :meth:`Mission.params` or a key
     path) over ``deltas`` (changes from nominal in its unit; default: the mission's range),
     the nominal first: the table of ``lvs sweep``'s ``sweep.csv``, same columns and values.
-    Cases run in parallel in Rust (``threads``: default one per core)."""
+    Cases run in parallel in Rust (``threads``: default one per core). With ``impacts``,
+    each case's dropped bodies are flown to the ground (``lvs sweep --impacts``: the
+    ``impact_<body>_*`` columns)."""
     d = None if deltas is None else [float(v) for v in np.asarray(deltas, dtype=float).ravel()]
-    return _read_csv(_lvs.sweep_csv(mission._core, param, d, dof, _threads(threads)))
+    return _read_csv(
+        _lvs.sweep_csv(mission._core, param, d, dof, _threads(threads), impacts=impacts)
+    )
 
 
 def monte_carlo(
@@ -296,12 +301,15 @@ def monte_carlo(
     *,
     dof: int = 6,
     threads: int | None = None,
+    impacts: bool = False,
 ) -> pd.DataFrame:
     """Monte Carlo of ``samples`` samples drawn with ``seed`` from the mission's
-    ``[dispersions]`` (row 0 the nominal): the table of ``lvs mc``'s ``mc.csv``."""
+    ``[dispersions]`` (row 0 the nominal): the table of ``lvs mc``'s ``mc.csv``. With
+    ``impacts``, each sample's dropped bodies are flown to the ground (``lvs mc
+    --impacts``: the ``impact_<body>_*`` columns)."""
     return _read_csv(
         _lvs.monte_carlo_csv(
-            mission._core, samples, seed, dof=dof, threads=_threads(threads)
+            mission._core, samples, seed, dof=dof, threads=_threads(threads), impacts=impacts
         )
     )
 

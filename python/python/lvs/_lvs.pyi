@@ -76,6 +76,7 @@ def sweep_csv(
     deltas: list[float] | None = None,
     dof: int = 6,
     threads: int = 0,
+    impacts: bool = False,
 ) -> str: ...
 def monte_carlo_csv(
     mission: Mission,
@@ -86,6 +87,7 @@ def monte_carlo_csv(
     header: bool = True,
     dof: int = 6,
     threads: int = 0,
+    impacts: bool = False,
 ) -> str: ...
 def evaluate(
     mission: Mission,

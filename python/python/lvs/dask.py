@@ -44,10 +44,19 @@ def _mc_rows(
     end: int,
     dof: int,
     threads: int,
+    impacts: bool,
 ) -> str:
     """``mc.csv`` rows ``first..end``, on a worker."""
     return _lvs.monte_carlo_csv(
-        mission._core, samples, seed, first, end, header=False, dof=dof, threads=threads
+        mission._core,
+        samples,
+        seed,
+        first,
+        end,
+        header=False,
+        dof=dof,
+        threads=threads,
+        impacts=impacts,
     )
 
 
@@ -60,14 +69,19 @@ def monte_carlo(
     chunk: int = 1000,
     dof: int = 6,
     threads: int | None = None,
+    impacts: bool = False,
 ) -> pd.DataFrame:
     """:func:`lvs.monte_carlo` on a Dask cluster, ``chunk`` samples per task (each task
     also flies the nominal once, for the rows' deltas); ``threads`` per task (default:
     one per core of the worker's machine)."""
-    header = _lvs.monte_carlo_csv(mission._core, samples, seed, 0, 0, header=True)
+    header = _lvs.monte_carlo_csv(
+        mission._core, samples, seed, 0, 0, header=True, impacts=impacts
+    )
     n_threads = lvs._threads(threads)
     futures = [
-        client.submit(_mc_rows, mission, samples, seed, a, b, dof, n_threads, pure=False)
+        client.submit(
+            _mc_rows, mission, samples, seed, a, b, dof, n_threads, impacts, pure=False
+        )
         for a, b in _chunks(samples + 1, chunk)
     ]
     rows: list[str] = client.gather(futures)

@@ -37,6 +37,9 @@ pub fn run(
         samples,
     };
     let n_params = study.dispersions.len();
+    let bodies = flags.bodies(&mission);
+    let n_bodies = bodies.len();
+    let columns = mc_columns(&study.dispersions, &bodies);
     let problem = retarget.problem(&doc, options.dof)?;
     let outcome = match &problem {
         None => flags
@@ -44,10 +47,11 @@ pub fn run(
                 &doc,
                 options,
                 "mc.csv",
-                &mc_columns(&study.dispersions),
+                &columns,
                 format!("mc {study:?}"),
+                &bodies,
             )
-            .execute(&study, |r, nominal| mc_row(r, nominal, n_params))?,
+            .execute(&study, |r, nominal| mc_row(r, nominal, n_params, n_bodies))?,
         Some(p) => {
             let mut out = io::stdout().lock();
             writeln!(out, "each sample re-targeted after its open-loop flight;")?;
@@ -59,21 +63,30 @@ pub fn run(
                     &doc,
                     options,
                     "mc.csv",
-                    &retarget_columns(mc_columns(&study.dispersions), p),
+                    &retarget_columns(columns, p),
                     format!("mc {study:?} retarget {p:?}"),
+                    &bodies,
                 )
-                .execute_with(&study, &Retarget { problem: p }, |r, nominal| {
-                    RetargetRow(
-                        mc_row(&r.open_loop, nominal, n_params),
-                        retarget_cells(&r.retargeted),
-                    )
-                })?
+                .execute_with(
+                    &study,
+                    &Retarget {
+                        problem: p,
+                        impacts: &bodies,
+                    },
+                    |r, nominal| {
+                        RetargetRow(
+                            mc_row(&r.open_loop, nominal, n_params, n_bodies),
+                            retarget_cells(&r.retargeted),
+                        )
+                    },
+                )?
         }
     };
     let summary = McSummary::of(
         &outcome.path,
         &study,
         &mission.name,
+        &mission.shape,
         flags.dof,
         problem.as_ref(),
     )?;
@@ -145,6 +158,37 @@ fn print_summary(out: &mut dyn Write, s: &McSummary) -> io::Result<()> {
     for name in LOAD_COLUMNS {
         if let Some(e) = s.loads.get(name) {
             print_statistics(out, name, e, 22)?;
+        }
+    }
+    if !s.impacts.is_empty() {
+        writeln!(
+            out,
+            "\n{:<9} {:>7} {:>10} {:>11} {:>9} {:>9} {:>7} {:>9} {:>9}",
+            "impacts",
+            "count",
+            "mean lat",
+            "mean lon",
+            "3σ a km",
+            "3σ b km",
+            "az deg",
+            "97% a km",
+            "97% b km"
+        )?;
+        for (body, d) in &s.impacts {
+            let f = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+            let e = |name: &str| d.ellipses.get(name);
+            writeln!(
+                out,
+                "{body:<9} {:>7} {:>10} {:>11} {:>9} {:>9} {:>7} {:>9} {:>9}",
+                d.impacts,
+                f(d.mean_lat_lon_deg.map(|p| p[0]), 4),
+                f(d.mean_lat_lon_deg.map(|p| p[1]), 4),
+                f(e("sigma_3").map(|e| e.semi_major_m / 1e3), 2),
+                f(e("sigma_3").map(|e| e.semi_minor_m / 1e3), 2),
+                f(e("sigma_3").map(|e| e.major_azimuth_deg), 1),
+                f(e("containment_97").map(|e| e.semi_major_m / 1e3), 2),
+                f(e("containment_97").map(|e| e.semi_minor_m / 1e3), 2),
+            )?;
         }
     }
     if let Some(r) = &s.retarget {

@@ -2,6 +2,7 @@
 
 pub mod atmosphere;
 pub mod check;
+pub mod export;
 pub mod mc;
 pub mod params;
 pub mod plot;

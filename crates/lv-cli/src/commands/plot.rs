@@ -276,6 +276,50 @@ fn mc_section(dir: &Path) -> Result<String> {
     }
     h += &inline_svg(dir, "mc_histograms")?;
     h += &inline_svg(dir, "mc_perigee_apogee")?;
+    if dir.join("mc_impacts.svg").is_file() {
+        h += &impacts_table(dir)?;
+        h += &inline_svg(dir, "mc_impacts")?;
+    }
+    Ok(h)
+}
+
+/// The impact dispersions of `mc_summary.json` as a table.
+fn impacts_table(dir: &Path) -> Result<String> {
+    let path = dir.join("mc_summary.json");
+    if !path.is_file() {
+        return Ok(String::new());
+    }
+    let s: McSummary = read_json(&path)?;
+    let mut h = String::from(
+        "<h3>Impact dispersions</h3>\n<table>\n<tr><th>body</th><th>impacts</th>\
+         <th>mean latitude (deg)</th><th>mean longitude (deg)</th>\
+         <th>3σ semi-axes (km)</th><th>97 % region semi-axes (km)</th>\
+         <th>major axis azimuth (deg)</th></tr>\n",
+    );
+    for (body, d) in &s.impacts {
+        let axes = |name: &str| {
+            d.ellipses.get(name).map_or("-".to_string(), |e| {
+                format!("{:.2} × {:.2}", e.semi_major_m / 1e3, e.semi_minor_m / 1e3)
+            })
+        };
+        let mean = |k: usize| {
+            d.mean_lat_lon_deg
+                .map_or("-".into(), |p| format!("{:.4}", p[k]))
+        };
+        h += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(body),
+            d.impacts,
+            mean(0),
+            mean(1),
+            axes("sigma_3"),
+            axes("containment_97"),
+            d.ellipses
+                .get("sigma_3")
+                .map_or("-".into(), |e| format!("{:.1}", e.major_azimuth_deg)),
+        );
+    }
+    h += "</table>\n";
     Ok(h)
 }
 

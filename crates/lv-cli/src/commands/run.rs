@@ -46,6 +46,7 @@ pub fn run(
     out_dir: &Path,
     sets: &[String],
     plot: bool,
+    fall_trajectories: bool,
 ) -> Result<()> {
     let mut doc = super::load_document(path)?;
     apply_sets(&mut doc, sets)?;
@@ -60,6 +61,14 @@ pub fn run(
     write_atomically(&out_dir.join("impacts.csv"), |w| {
         Ok(write_impacts(w, &falls)?)
     })?;
+    if fall_trajectories {
+        for fall in &falls {
+            let f = fall.flight_in_mission_time(&mission);
+            write_atomically(&out_dir.join(format!("fall_{}.csv", fall.body)), |w| {
+                Ok(write_trajectory(w, &f)?)
+            })?;
+        }
+    }
     let summary = summary_json(&mission, &flight, &falls, dof);
     write_atomically(&out_dir.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

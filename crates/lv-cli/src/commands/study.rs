@@ -49,6 +49,11 @@ pub struct StudyFlags {
     /// Also draw the study's figures (SVG and PNG) into the output folder, as `lvs plot`.
     #[arg(long)]
     pub plot: bool,
+    /// Also fly every body each case drops (spent stages, the fairing) to the ground, as
+    /// `lvs run` does: `impact_<body>_*` columns (status, time, latitude, longitude, speed)
+    /// in the CSV, and for `lvs mc` each body's impact dispersion in mc_summary.json.
+    #[arg(long)]
+    pub impacts: bool,
 }
 
 /// `--retarget` and its lists, shared by `lvs sweep` and `lvs mc`.
@@ -105,7 +110,17 @@ impl StudyFlags {
         ))
     }
 
-    /// The study writing `file_name` with these flags.
+    /// The bodies whose falls each case flies: every droppable body of `mission` with
+    /// `--impacts`, none otherwise.
+    pub fn bodies(&self, mission: &lv_core::model::Mission) -> Vec<String> {
+        if self.impacts {
+            lv_core::impact::droppable_bodies(mission)
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// The study writing `file_name` with these flags, flying the falls of `bodies`.
     pub fn study<'a>(
         &'a self,
         doc: &'a MissionDocument,
@@ -113,8 +128,10 @@ impl StudyFlags {
         file_name: &'a str,
         columns: &[String],
         description: String,
+        bodies: &[String],
     ) -> Study<'a> {
         Study {
+            bodies: bodies.to_vec(),
             doc,
             out_dir: &self.out,
             file_name,
@@ -145,6 +162,8 @@ pub struct Study<'a> {
     pub options: ExecutorOptions,
     /// Folder for one trajectory CSV per case.
     pub keep_trajectories: Option<&'a Path>,
+    /// The bodies whose falls each case flies (empty: none).
+    pub bodies: Vec<String>,
 }
 
 /// What a study produced.
@@ -164,7 +183,10 @@ impl Study<'_> {
         source: &S,
         row: impl Fn(&CaseRecord, Option<&InsertionRecord>) -> T,
     ) -> Result<StudyOutcome> {
-        self.execute_with(source, &OpenLoop, row)
+        let runner = OpenLoop {
+            impacts: self.bodies.clone(),
+        };
+        self.execute_with(source, &runner, row)
     }
 
     /// [`Study::execute`] with each case run by `runner` (re-targeted cases, say); `row`

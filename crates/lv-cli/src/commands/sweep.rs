@@ -103,6 +103,9 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         }
     }
     let cases = oat_cases(&sweeps);
+    let bodies = a.study.bodies(&mission);
+    let n_bodies = bodies.len();
+    let columns: Vec<String> = sweep_columns(&bodies);
     let mut out = io::stdout().lock();
     let outcome = match a.retarget.problem(&doc, options.dof)? {
         None => a
@@ -111,10 +114,11 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 &doc,
                 options,
                 "sweep.csv",
-                &sweep_columns(),
+                &columns,
                 format!("sweep {cases:?}"),
+                &bodies,
             )
-            .execute(&cases, sweep_row)?,
+            .execute(&cases, |r, nominal| sweep_row(r, nominal, n_bodies))?,
         Some(problem) => {
             writeln!(out, "each case re-targeted after its open-loop flight;")?;
             print_problem(&mut out, &problem)?;
@@ -124,11 +128,17 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 &doc,
                 options,
                 "sweep.csv",
-                &retarget_columns(sweep_columns(), &problem),
+                &retarget_columns(columns, &problem),
                 format!("sweep {cases:?} retarget {problem:?}"),
+                &bodies,
             );
-            let outcome =
-                study.execute_with(&cases, &Retarget { problem: &problem }, retarget_row)?;
+            let runner = Retarget {
+                problem: &problem,
+                impacts: &bodies,
+            };
+            let outcome = study.execute_with(&cases, &runner, |r, nominal| {
+                retarget_row(r, nominal, n_bodies)
+            })?;
             print_retargeted(&mut out, &problem, &outcome.path)?;
             outcome
         }

@@ -9,8 +9,10 @@
 //! value), in the same order of additions as a sum over the column, and a million-sample
 //! summary needs tens of megabytes, not the file.
 
+use super::impact_dispersion::{impact_dispersions, BodyDispersion};
 use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
+use lv_core::frames::PlanetShape;
 use lv_core::params::Distribution;
 use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{insertion_columns, LOAD_COLUMNS};
@@ -70,7 +72,7 @@ impl Statistics {
 
 /// An `f64` ordered by `total_cmp`, for the heaps.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Total(f64);
+pub(crate) struct Total(pub(crate) f64);
 
 impl Eq for Total {}
 
@@ -88,7 +90,7 @@ impl Ord for Total {
 
 /// The rows a column's statistics are over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Rows {
+pub(crate) enum Rows {
     /// The samples (row 0, the nominal, left out).
     Samples,
     /// The samples whose re-targeting met every goal.
@@ -106,7 +108,7 @@ fn quantile_position(p: f64, n: usize) -> (usize, usize, f64) {
 /// One column's statistics over two passes: count and sum, then squared deviations and the
 /// two tails.
 #[derive(Debug, Clone)]
-struct ColumnPasses {
+pub(crate) struct ColumnPasses {
     index: usize,
     rows: Rows,
     count: usize,
@@ -122,7 +124,9 @@ struct ColumnPasses {
 }
 
 impl ColumnPasses {
-    fn new(index: usize, rows: Rows) -> Self {
+    /// Statistics of the values handed to it (the column `index` and `rows` only say
+    /// where [`column_statistics`] takes them from).
+    pub(crate) fn new(index: usize, rows: Rows) -> Self {
         Self {
             index,
             rows,
@@ -138,12 +142,12 @@ impl ColumnPasses {
         }
     }
 
-    fn first(&mut self, v: f64) {
+    pub(crate) fn first(&mut self, v: f64) {
         self.count += 1;
         self.sum += v;
     }
 
-    fn start_second(&mut self) {
+    pub(crate) fn start_second(&mut self) {
         let n = self.count;
         if n == 0 {
             return;
@@ -155,7 +159,7 @@ impl ColumnPasses {
         self.keep_high = n - lo99;
     }
 
-    fn second(&mut self, v: f64) {
+    pub(crate) fn second(&mut self, v: f64) {
         self.squares += (v - self.mean).powi(2);
         if self.low.len() < self.keep_low {
             self.low.push(Total(v));
@@ -163,15 +167,18 @@ impl ColumnPasses {
             self.low.pop();
             self.low.push(Total(v));
         }
-        if self.high.len() < self.keep_high {
-            self.high.push(Reverse(Total(v)));
-        } else if self.high.peek().is_some_and(|top| Total(v) > top.0) {
-            self.high.pop();
-            self.high.push(Reverse(Total(v)));
+        keep_largest(&mut self.high, self.keep_high, v);
+    }
+
+    /// Hands `v` to the pass it was read in.
+    pub(crate) fn take(&mut self, pass: Pass, v: f64) {
+        match pass {
+            Pass::First => self.first(v),
+            Pass::Second => self.second(v),
         }
     }
 
-    fn finish(self) -> Statistics {
+    pub(crate) fn finish(self) -> Statistics {
         let n = self.count;
         if n == 0 {
             return Statistics::default();
@@ -210,6 +217,60 @@ impl ColumnPasses {
     }
 }
 
+/// Which of a file's two readings a record comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Pass {
+    /// The first: counts and sums.
+    First,
+    /// The second: deviations from the first's means, tails.
+    Second,
+}
+
+/// What [`read_twice`] hands over.
+pub(crate) enum Reading<'a> {
+    /// A record, with its row number (0: the nominal) and pass.
+    Record {
+        pass: Pass,
+        row: usize,
+        record: &'a csv::StringRecord,
+    },
+    /// The first reading is over.
+    FirstDone,
+}
+
+/// Reads the CSV file at `path` twice, handing each record to `each`, and
+/// [`Reading::FirstDone`] between the readings: the file is streamed, never held.
+pub(crate) fn read_twice(path: &Path, mut each: impl FnMut(Reading<'_>)) -> Result<()> {
+    let context = || format!("reading {}", path.display());
+    for pass in [Pass::First, Pass::Second] {
+        let mut reader = csv::Reader::from_path(path).with_context(context)?;
+        let mut record = csv::StringRecord::new();
+        let mut row = 0_usize;
+        while reader.read_record(&mut record).with_context(context)? {
+            each(Reading::Record {
+                pass,
+                row,
+                record: &record,
+            });
+            row += 1;
+        }
+        if pass == Pass::First {
+            each(Reading::FirstDone);
+        }
+    }
+    Ok(())
+}
+
+/// Pushes `v` into `heap`, which keeps the `keep` largest values (smallest on top).
+pub(crate) fn keep_largest(heap: &mut BinaryHeap<Reverse<Total>>, keep: usize, v: f64) {
+    if heap.len() < keep {
+        heap.push(Reverse(Total(v)));
+    } else if heap.peek().is_some_and(|top| Total(v) > top.0) {
+        heap.pop();
+        heap.push(Reverse(Total(v)));
+    }
+}
+
 /// Streams `path` (whose header is `headers`) twice into the statistics of `columns`
 /// (name and rows), handing each record to `each_row` once, with its row number.
 fn column_statistics(
@@ -219,18 +280,14 @@ fn column_statistics(
     met_column: Option<usize>,
     mut each_row: impl FnMut(usize, &csv::StringRecord),
 ) -> Result<Vec<(String, Statistics)>> {
-    let context = || format!("reading {}", path.display());
     let mut passes: Vec<ColumnPasses> = columns
         .iter()
         .map(|(name, rows)| Ok(ColumnPasses::new(column_of(headers, name, path)?, *rows)))
         .collect::<Result<_>>()?;
-    for pass in [1, 2] {
-        let mut reader = csv::Reader::from_path(path).with_context(context)?;
-        let mut record = csv::StringRecord::new();
-        let mut row = 0_usize;
-        while reader.read_record(&mut record).with_context(context)? {
-            if pass == 1 {
-                each_row(row, &record);
+    read_twice(path, |reading| match reading {
+        Reading::Record { pass, row, record } => {
+            if pass == Pass::First {
+                each_row(row, record);
             }
             let met = met_column.is_some_and(|i| record.get(i) == Some("met"));
             for c in &mut passes {
@@ -240,19 +297,12 @@ fn column_statistics(
                 };
                 let value = record.get(c.index).and_then(|v| v.parse::<f64>().ok());
                 if let (true, Some(v)) = (take, value) {
-                    if pass == 1 {
-                        c.first(v);
-                    } else {
-                        c.second(v);
-                    }
+                    c.take(pass, v);
                 }
             }
-            row += 1;
         }
-        if pass == 1 {
-            passes.iter_mut().for_each(ColumnPasses::start_second);
-        }
-    }
+        Reading::FirstDone => passes.iter_mut().for_each(ColumnPasses::start_second),
+    })?;
     Ok(columns
         .iter()
         .zip(passes)
@@ -334,6 +384,10 @@ pub struct McSummary {
     /// The re-targeting, when the samples were re-targeted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub retarget: Option<RetargetSummary>,
+    /// Each dropped body's impact dispersion, when the falls were flown (`--impacts`; see
+    /// [`super::impact_dispersion`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub impacts: BTreeMap<String, BodyDispersion>,
 }
 
 /// `n` of `samples` as a fraction (0 without samples).
@@ -355,15 +409,17 @@ fn column_of(headers: &[String], name: &str, path: &Path) -> Result<usize> {
 
 impl McSummary {
     /// The summary of the finished `mc.csv` at `path`, of `study` flown from `mission`
-    /// with `dof`, re-targeted with `problem` when given.
+    /// with `dof` over a planet of `shape`, re-targeted with `problem` when given.
     pub fn of(
         path: &Path,
         study: &MonteCarlo,
         mission: &str,
+        shape: &PlanetShape,
         dof: Dof,
         problem: Option<&TargetingProblem>,
     ) -> Result<Self> {
         let headers = read_headers(path)?;
+        let impacts = impact_dispersions(path, &headers, shape)?;
         let status_at = column_of(&headers, "status", path)?;
         let within_at = column_of(&headers, "within_limits", path)?;
         let insertion_columns = insertion_columns();
@@ -463,6 +519,7 @@ impl McSummary {
             drawn,
             loads,
             retarget,
+            impacts,
         })
     }
 

@@ -30,6 +30,9 @@ pub struct FlightData {
     pub events: Vec<(String, f64)>,
     /// Whether the flight was 6DOF (attitude figures make sense).
     pub six_dof: bool,
+    /// Where the dropped bodies came down: name, latitude and longitude (deg), for the
+    /// falls that reached the ground.
+    pub impacts: Vec<(String, f64, f64)>,
 }
 
 impl FlightData {
@@ -82,12 +85,16 @@ impl FlightData {
                 .collect();
             columns.insert("wind_speed_mps".into(), speed);
         }
-        // A finned vehicle's deflections (its figure drawn only then).
+        // A finned vehicle's deflections (its figure drawn only then), and the IIP track.
         let fins: Result<Vec<_>> = ["fin_pitch_deg", "fin_yaw_deg", "fin_roll_deg"]
             .iter()
             .map(|name| table.numbers(name).map(|v| (*name, v)))
             .collect();
-        for (name, values) in fins.into_iter().flatten() {
+        let iip: Result<Vec<_>> = ["iip_lat_deg", "iip_lon_deg"]
+            .iter()
+            .map(|name| table.numbers(name).map(|v| (*name, v)))
+            .collect();
+        for (name, values) in fins.into_iter().flatten().chain(iip.into_iter().flatten()) {
             columns.insert(
                 name.to_string(),
                 values.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
@@ -104,6 +111,12 @@ impl FlightData {
             .map(|v| v.unwrap_or(0.0) as i64)
             .collect();
         let summary: FlightSummary = read_json(&dir.join("summary.json"))?;
+        let impacts = summary
+            .impacts
+            .iter()
+            .filter(|f| f.status == "impact")
+            .map(|f| (f.body.clone(), f.lat_deg, f.lon_deg))
+            .collect();
         let events = summary
             .events
             .into_iter()
@@ -115,6 +128,7 @@ impl FlightData {
             columns,
             events,
             six_dof: summary.dof == Dof::Six,
+            impacts,
         })
     }
 
@@ -292,10 +306,42 @@ impl Figure for TimeFigure<'_> {
     }
 }
 
-/// Latitude against longitude, every stage a series, lift-off and the last point marked.
+/// Latitude against longitude on a map: every stage a series, lift-off and the last point
+/// marked, the instantaneous impact point's track, and where the dropped bodies came down.
 pub struct GroundTrack<'a> {
     /// The flight.
     pub data: &'a FlightData,
+}
+
+/// Margins of the ground track: around the figure, left of the plot (latitude labels),
+/// below it (longitude labels) and the caption's height, pixels.
+const MAP_MARGIN: u32 = 14;
+const MAP_Y_LABELS: u32 = 70;
+const MAP_X_LABELS: u32 = 44;
+const MAP_CAPTION: u32 = 40;
+
+/// The IIP track's colour.
+const IIP: RGBColor = RGBColor(0, 150, 115);
+
+impl GroundTrack<'_> {
+    /// The map's longitude and latitude ranges: the track, its IIP track while the IIP is
+    /// within the track's neighbourhood, and the impact points.
+    pub fn ranges(&self) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+        let d = self.data;
+        let track = d.columns["lon_deg"]
+            .iter()
+            .copied()
+            .zip(d.columns["lat_deg"].iter().copied());
+        let impacts = d.impacts.iter().map(|(_, lat, lon)| (*lon, *lat));
+        let (w, h) = self.size();
+        let plot_w = w - 2 * MAP_MARGIN - MAP_Y_LABELS;
+        let plot_h = h - 2 * MAP_MARGIN - MAP_X_LABELS - MAP_CAPTION;
+        super::map::map_ranges(
+            track.chain(impacts),
+            1.0,
+            (f64::from(plot_w), f64::from(plot_h)),
+        )
+    }
 }
 
 impl Figure for GroundTrack<'_> {
@@ -308,28 +354,37 @@ impl Figure for GroundTrack<'_> {
         let d = self.data;
         let lon = &d.columns["lon_deg"];
         let lat = &d.columns["lat_deg"];
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                "Ground track (WGS-84 geodetic); no stage impact points: spent stages are not flown",
+        let (x, y) = self.ranges();
+        let root = root
+            .titled(
+                "Ground track, IIP track and impact points (WGS-84 geodetic; Natural Earth 1:110m coast)",
                 ("sans-serif", 18),
             )
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(70)
-            .build_cartesian_2d(
-                padded_range(lon.iter().copied(), 1.0),
-                padded_range(lat.iter().copied(), 1.0),
-            )
             .map_err(text)?;
-        chart
-            .configure_mesh()
-            .x_desc("longitude (deg)")
-            .y_desc("latitude (deg)")
-            .label_style(("sans-serif", 15))
-            .bold_line_style(RGBColor(225, 225, 225))
-            .light_line_style(TRANSPARENT)
-            .draw()
+        let mut chart = ChartBuilder::on(&root)
+            .margin(MAP_MARGIN)
+            .x_label_area_size(MAP_X_LABELS)
+            .y_label_area_size(MAP_Y_LABELS)
+            .build_cartesian_2d(x, y)
             .map_err(text)?;
+        super::map::draw_map_background(&mut chart, 15, 10)?;
+        if let (Some(ilat), Some(ilon)) =
+            (d.columns.get("iip_lat_deg"), d.columns.get("iip_lon_deg"))
+        {
+            let (xr, yr) = (chart.x_range(), chart.y_range());
+            let mut labelled = false;
+            for run in iip_runs(ilon, ilat, &xr, &yr) {
+                let series = chart
+                    .draw_series(LineSeries::new(run, IIP.stroke_width(1)))
+                    .map_err(text)?;
+                if !labelled {
+                    series.label("instantaneous impact point").legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], IIP.stroke_width(1))
+                    });
+                    labelled = true;
+                }
+            }
+        }
         let mut coast_labelled = false;
         for (k, stage) in d.stages().into_iter().enumerate() {
             let runs = d.runs(lon, "lat_deg", 1.0, stage);
@@ -345,9 +400,37 @@ impl Figure for GroundTrack<'_> {
                     .map_err(text)?;
             }
         }
+        for (body, lat, lon) in &d.impacts {
+            chart
+                .draw_series([EmptyElement::at((*lon, *lat))
+                    + Cross::new((0, 0), 6, RGBColor(170, 0, 0).stroke_width(2))
+                    + Text::new(format!("{body} impact"), (8, 4), ("sans-serif", 14))])
+                .map_err(text)?;
+        }
         draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         Ok(())
     }
+}
+
+/// The IIP track as unbroken runs of points inside the map's box (an IIP far away, or none
+/// once the arc no longer meets the ground, breaks the line).
+fn iip_runs(
+    lon: &[f64],
+    lat: &[f64],
+    x: &std::ops::Range<f64>,
+    y: &std::ops::Range<f64>,
+) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (&lo, &la) in lon.iter().zip(lat) {
+        let inside = lo.is_finite() && la.is_finite() && x.contains(&lo) && y.contains(&la);
+        match (inside, runs.last_mut()) {
+            (true, Some(run)) => run.push((lo, la)),
+            (false, Some(run)) if !run.is_empty() => runs.push(Vec::new()),
+            _ => {}
+        }
+    }
+    runs.retain(|r| r.len() > 1);
+    runs
 }
 
 /// Writes every flight figure of `dir` into `dir`; returns the written files.
@@ -445,4 +528,129 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     }
     written.extend(super::write_figure(dir, &GroundTrack { data: &d })?);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The `points` of every polygon of an SVG filled with `colour`, pixels.
+    fn polygons(svg: &str, colour: RGBColor) -> Vec<Vec<(f64, f64)>> {
+        let fill = format!("fill=\"#{:02X}{:02X}{:02X}\"", colour.0, colour.1, colour.2);
+        svg.split("<polygon")
+            .skip(1)
+            .filter(|p| p[..p.find('>').unwrap()].contains(&fill))
+            .map(|p| {
+                let start = p.find("points=\"").unwrap() + 8;
+                let end = start + p[start..].find('"').unwrap();
+                p[start..end]
+                    .split_whitespace()
+                    .map(|xy| {
+                        let (x, y) = xy.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The centres of the SVG's circles of radius `r`, pixels, in drawing order.
+    fn circles(svg: &str, r: u32) -> Vec<(f64, f64)> {
+        let attr = |c: &str, name: &str| -> f64 {
+            let start = c.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            c[start..start + c[start..].find('"').unwrap()]
+                .parse()
+                .unwrap()
+        };
+        svg.split("<circle")
+            .skip(1)
+            .map(|c| &c[..c.find("/>").unwrap()])
+            .filter(|c| c.contains(&format!(" r=\"{r}\"")))
+            .map(|c| (attr(c, "cx"), attr(c, "cy")))
+            .collect()
+    }
+
+    fn distance_to_segment(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let l2 = dx * dx + dy * dy;
+        let t = if l2 > 0.0 {
+            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+    }
+
+    fn inside(p: (f64, f64), ring: &[(f64, f64)]) -> bool {
+        let mut inside = false;
+        for i in 0..ring.len() {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+
+    #[test]
+    fn val_the_maps_coast_passes_vandenberg_and_the_pacific_is_drawn_at_sea() {
+        // The Minotaur-I pad (missions/minotaur1_sso.toml: SLC-8, 34.576350 N,
+        // 120.632381 W) and a track south over the Pacific.
+        let (pad_lat, pad_lon) = (34.576_350, -120.632_381);
+        let (end_lat, end_lon) = (20.0, -126.0);
+        let mut columns = BTreeMap::new();
+        columns.insert("lat_deg".to_string(), vec![pad_lat, end_lat]);
+        columns.insert("lon_deg".to_string(), vec![pad_lon, end_lon]);
+        columns.insert("thrust_n".to_string(), vec![1.0, 1.0]);
+        let data = FlightData {
+            t_s: vec![0.0, 1.0],
+            stage: vec![1, 1],
+            columns,
+            events: Vec::new(),
+            six_dof: false,
+            impacts: Vec::new(),
+        };
+        super::super::register_font();
+        let mut svg = String::new();
+        {
+            let figure = GroundTrack { data: &data };
+            let root = SVGBackend::with_string(&mut svg, figure.size()).into_drawing_area();
+            figure.draw(&root).unwrap();
+            root.present().unwrap();
+        }
+        // The figure's own coordinates: lift-off and end are its radius-6 circles; their
+        // pixel offsets give the map's scale in each axis.
+        let marks = circles(&svg, 6);
+        assert_eq!(marks.len(), 2, "{marks:?}");
+        let (pad, end) = (marks[0], marks[1]);
+        let px_per_deg_lon = (end.0 - pad.0) / (end_lon - pad_lon);
+        let px_per_deg_lat = (end.1 - pad.1) / (end_lat - pad_lat);
+        let to_px = |lat: f64, lon: f64| {
+            (
+                pad.0 + (lon - pad_lon) * px_per_deg_lon,
+                pad.1 + (lat - pad_lat) * px_per_deg_lat,
+            )
+        };
+        // A degree of latitude is 110.9 km at 34.6 N (WGS-84 meridian radius of curvature).
+        let km_per_px = 110.9 / px_per_deg_lat.abs();
+        let land = polygons(&svg, super::super::map::LAND);
+        assert!(!land.is_empty());
+        // Drawn on land: inside a land outline and not in a sea it encloses.
+        let seas = polygons(&svg, super::super::map::SEA);
+        let on_land = |p| land.iter().any(|r| inside(p, r)) && !seas.iter().any(|r| inside(p, r));
+        let nearest_px = land
+            .iter()
+            .flat_map(|r| (0..r.len()).map(move |i| (r[i], r[(i + 1) % r.len()])))
+            .map(|(a, b)| distance_to_segment(pad, a, b))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest_px * km_per_px < 10.0,
+            "the pad is {:.1} km from the drawn coast ({km_per_px:.2} km per pixel)",
+            nearest_px * km_per_px
+        );
+        // 300 km off Point Conception, and inland California (the test can fail).
+        let at_sea = to_px(33.0, -123.5);
+        assert!(!on_land(at_sea), "sea point drawn on land");
+        assert!(on_land(to_px(33.8, -116.5)), "land point drawn at sea");
+    }
 }

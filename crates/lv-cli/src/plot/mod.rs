@@ -8,6 +8,8 @@
 //! data give the same bytes on any machine.
 
 pub mod flight;
+pub mod impacts;
+pub mod map;
 pub mod study;
 
 use crate::output::write_atomically;

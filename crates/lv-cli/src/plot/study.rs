@@ -545,5 +545,22 @@ pub fn write_mc(dir: &Path, target: Option<&Target>) -> Result<Vec<PathBuf>> {
         dir,
         &PerigeeApogee { samples: &samples },
     )?);
+    let points = super::impacts::read_points(&dir.join("mc.csv"))?;
+    if !points.is_empty() {
+        // The ellipses come from mc_summary.json (none drawn without it).
+        let summary = dir.join("mc_summary.json");
+        let dispersions = if summary.is_file() {
+            crate::output::read_json::<crate::output::mc_summary::McSummary>(&summary)?.impacts
+        } else {
+            Default::default()
+        };
+        written.extend(super::write_figure(
+            dir,
+            &super::impacts::ImpactMaps {
+                points: &points,
+                dispersions: &dispersions,
+            },
+        )?);
+    }
     Ok(written)
 }

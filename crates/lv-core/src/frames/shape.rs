@@ -134,6 +134,43 @@ impl PlanetShape {
         }
     }
 
+    /// The offset of `point` from `origin` in the local NED frame at `origin` (north, east,
+    /// down), m: the local tangent plane of a map about `origin` (for WGS-84, pymap3d's
+    /// `geodetic2ned`).
+    pub fn ned_offset_m(&self, origin: &Geodetic, point: &Geodetic) -> Vector3 {
+        let c_ned_ecef = self.dcm_ned_from_ecef(origin.lat_rad, origin.lon_rad);
+        c_ned_ecef * (self.geodetic_to_ecef(point) - self.geodetic_to_ecef(origin))
+    }
+
+    /// The point at `ned_m` (north, east, down) from `origin` in its local NED frame: the
+    /// inverse of [`Self::ned_offset_m`].
+    pub fn from_ned_offset(&self, origin: &Geodetic, ned_m: &Vector3) -> Geodetic {
+        let c_ned_ecef = self.dcm_ned_from_ecef(origin.lat_rad, origin.lon_rad);
+        self.ecef_to_geodetic(&(self.geodetic_to_ecef(origin) + c_ned_ecef.transpose() * ned_m))
+    }
+
+    /// The point on the surface (height 0) whose offset from `origin` in `origin`'s NED frame
+    /// has the north and east components `north_m`, `east_m` (its down component is what
+    /// the surface's curvature makes it): the inverse of [`Self::ned_offset_m`] for points on
+    /// the ground, as a map's tangent plane needs (found by fixed-point iteration, each step
+    /// removing all but the square of the frames' tilt, to 1 µm).
+    pub fn ground_point_at(&self, origin: &Geodetic, north_m: f64, east_m: f64) -> Geodetic {
+        let mut aim = Vector3::new(north_m, east_m, 0.0);
+        let mut p = *origin;
+        for _ in 0..12 {
+            p = self.from_ned_offset(origin, &aim);
+            p.alt_m = 0.0;
+            let got = self.ned_offset_m(origin, &p);
+            let (dn, de) = (north_m - got.x, east_m - got.y);
+            if dn.abs().max(de.abs()) < 1e-6 {
+                break;
+            }
+            aim.x += dn;
+            aim.y += de;
+        }
+        p
+    }
+
     /// `dcm_ned_from_ecef` at a latitude and longitude (rad).
     pub fn dcm_ned_from_ecef(&self, lat_rad: f64, lon_rad: f64) -> Matrix3 {
         match self {
@@ -223,6 +260,49 @@ mod tests {
             reference_radius_m: 6_378_137.0,
         },
     ];
+
+    #[test]
+    fn a_local_tangent_plane_offset_round_trips_and_is_north_east_down() {
+        for shape in SHAPES {
+            let origin = Geodetic::from_degrees(34.6, -120.6, 0.0);
+            let north = Geodetic::from_degrees(34.7, -120.6, 0.0);
+            let east = Geodetic::from_degrees(34.6, -120.5, 0.0);
+            let n = shape.ned_offset_m(&origin, &north);
+            let e = shape.ned_offset_m(&origin, &east);
+            // 0.1 deg is about 11 km north and 9 km east at 34.6 deg (a plane: R · 0.1 deg);
+            // the curved surface falls below the tangent plane (down ≥ 0; 0 on a plane).
+            assert!(
+                n.x > 10.0e3 && n.y.abs() < 1.0 && n.z >= 0.0,
+                "{shape:?} {n}"
+            );
+            assert!(
+                e.y > 9.0e3 && e.x.abs() < 5.0 && e.z >= 0.0,
+                "{shape:?} {e}"
+            );
+            for p in [north, east, Geodetic::from_degrees(31.0, -126.0, 120.0)] {
+                let back = shape.from_ned_offset(&origin, &shape.ned_offset_m(&origin, &p));
+                assert!((back.lat_rad - p.lat_rad).abs() < 1e-12, "{shape:?}");
+                assert!((back.lon_rad - p.lon_rad).abs() < 1e-12, "{shape:?}");
+                assert!((back.alt_m - p.alt_m).abs() < 1e-6, "{shape:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_ground_point_has_the_north_and_east_offset_asked_for() {
+        for shape in SHAPES {
+            let origin = Geodetic::from_degrees(-3.0, -131.0, 0.0);
+            for (n, e) in [(0.0, 0.0), (120e3, -3e3), (-800e3, 450e3)] {
+                let p = shape.ground_point_at(&origin, n, e);
+                assert_eq!(p.alt_m, 0.0);
+                let got = shape.ned_offset_m(&origin, &p);
+                assert!(
+                    (got.x - n).abs() < 1e-6 && (got.y - e).abs() < 1e-6,
+                    "{shape:?} {got}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn every_shape_round_trips_and_its_altitude_and_frame_are_the_full_inversions() {

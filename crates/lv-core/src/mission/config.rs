@@ -374,6 +374,13 @@ pub struct BoosterConfig {
     pub x_cg_m: f64,
     /// Distance of each booster's axis from the vehicle's, m.
     pub radius_m: f64,
+    /// Length of one booster, m (its drag once dropped).
+    pub length_m: f64,
+    /// Diameter of one booster, m.
+    pub diameter_m: f64,
+    /// One booster's drag once dropped (default: a tumbling cylinder of its length and
+    /// diameter).
+    pub spent_aero: Option<SpentAeroConfig>,
     /// One booster's solid motor.
     pub motor: Option<MotorConfig>,
     /// One booster's liquid engines.

@@ -38,6 +38,12 @@ pub struct BoosterGroup {
     pub x_cg_m: f64,
     /// Distance of each booster's axis from the vehicle's, m.
     pub radius_m: f64,
+    /// Length of one booster, m.
+    pub length_m: f64,
+    /// Diameter of one booster, m.
+    pub diameter_m: f64,
+    /// One booster's drag once it has left the vehicle.
+    pub spent_drag: super::DragOnly,
 }
 
 impl BoosterGroup {

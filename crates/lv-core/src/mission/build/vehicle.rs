@@ -142,8 +142,20 @@ fn build_booster(
             ))
         }
     };
+    let length_m = ck.positive(&key("length_m"), b.length_m)?;
+    let diameter_m = ck.positive(&key("diameter_m"), b.diameter_m)?;
+    let spent_drag = build_spent_drag(
+        ck,
+        b.spent_aero.as_ref(),
+        &key("spent_aero"),
+        length_m,
+        diameter_m,
+    )?;
     let group = BoosterGroup {
         name: b.name.clone(),
+        length_m,
+        diameter_m,
+        spent_drag,
         count: b.count,
         gross_mass_kg,
         propulsion,
