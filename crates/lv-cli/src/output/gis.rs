@@ -25,12 +25,41 @@ use std::path::Path;
 pub struct Layer {
     /// Its name in the GIS file.
     pub name: String,
-    /// What it is: `ground_track`, `iip_track`, `impact`, `mc_impacts`, `ellipse`.
-    pub kind: &'static str,
+    /// What it is.
+    pub kind: LayerKind,
     /// Its shape.
     pub shape: Shape,
     /// Its properties (units in the names).
     pub properties: JsonObject,
+}
+
+/// What a layer shows; its name is the `kind` property of the GIS files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayerKind {
+    /// The vehicle's ground track, at its altitude.
+    GroundTrack,
+    /// The instantaneous impact point's track.
+    IipTrack,
+    /// Where a dropped body came down.
+    Impact,
+    /// A body's Monte Carlo impact points.
+    McImpacts,
+    /// A body's dispersion ellipse or containment region.
+    Ellipse,
+}
+
+impl LayerKind {
+    /// The name in the files: `ground_track`, `iip_track`, `impact`, `mc_impacts`,
+    /// `ellipse`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::GroundTrack => "ground_track",
+            Self::IipTrack => "iip_track",
+            Self::Impact => "impact",
+            Self::McImpacts => "mc_impacts",
+            Self::Ellipse => "ellipse",
+        }
+    }
 }
 
 /// The shape of a layer: points are (longitude deg, latitude deg, height m).
@@ -88,7 +117,7 @@ pub fn layers(dir: &Path) -> Result<Layers> {
         let track = (0..lat.len()).filter_map(|i| Some([lon[i]?, lat[i]?, alt[i]?]));
         out.push(Layer {
             name: "ground track".into(),
-            kind: "ground_track",
+            kind: LayerKind::GroundTrack,
             shape: Shape::Lines3d(split_at_antimeridian(track)),
             properties: JsonObject::new(),
         });
@@ -108,7 +137,7 @@ pub fn layers(dir: &Path) -> Result<Layers> {
                 .collect();
             out.push(Layer {
                 name: "instantaneous impact point".into(),
-                kind: "iip_track",
+                kind: LayerKind::IipTrack,
                 shape: Shape::Lines(runs),
                 properties: JsonObject::new(),
             });
@@ -126,7 +155,7 @@ pub fn layers(dir: &Path) -> Result<Layers> {
             });
             out.push(Layer {
                 name: format!("{} impact", f.body),
-                kind: "impact",
+                kind: LayerKind::Impact,
                 shape: Shape::Point([f.lon_deg, f.lat_deg]),
                 properties: object(properties),
             });
@@ -182,7 +211,7 @@ fn mc_layers(mc: &Path, summary: Option<&McSummary>) -> Result<Vec<Layer>> {
             .collect();
         out.push(Layer {
             name: format!("{body} Monte Carlo impacts"),
-            kind: "mc_impacts",
+            kind: LayerKind::McImpacts,
             properties: object(json!({ "body": body, "count": points.len() })),
             shape: Shape::Points(points),
         });
@@ -198,7 +227,7 @@ fn mc_layers(mc: &Path, summary: Option<&McSummary>) -> Result<Vec<Layer>> {
                 .collect();
             out.push(Layer {
                 name: format!("{body} {name}"),
-                kind: "ellipse",
+                kind: LayerKind::Ellipse,
                 shape: Shape::Ring(ring),
                 properties: object(json!({
                     "body": body, "ellipse": name, "scale": e.scale,
@@ -227,7 +256,7 @@ pub fn geojson(layers: &[Layer]) -> FeatureCollection {
         };
         let mut properties = l.properties.clone();
         properties.insert("name".into(), l.name.clone().into());
-        properties.insert("kind".into(), l.kind.into());
+        properties.insert("kind".into(), l.kind.name().into());
         Feature {
             geometry: Some(geometry),
             properties: Some(properties),

@@ -194,12 +194,7 @@ fn plane_point(
     record: &csv::StringRecord,
     c: &BodyColumns,
 ) -> Option<[f64; 2]> {
-    if record.get(c.status) != Some("impact") {
-        return None;
-    }
-    let lat = record.get(c.lat)?.parse::<f64>().ok()?;
-    let lon = record.get(c.lon)?.parse::<f64>().ok()?;
-    let ned = shape.ned_offset_m(origin, &Geodetic::from_degrees(lat, lon, 0.0));
+    let ned = shape.ned_offset_m(origin, &impact_point(record, c)?);
     Some([ned.y, ned.x])
 }
 
