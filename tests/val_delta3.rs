@@ -141,3 +141,19 @@ fn val_delta3_masses_at_each_phase_boundary_are_the_closed_form_sums() {
         insertion.elements.eccentricity
     );
 }
+
+#[test]
+fn every_body_the_flight_drops_has_its_study_columns_and_boosters_fall_with_one_boosters_mass() {
+    let m = delta3();
+    let f = fly(&m, FlightOptions { dof: Dof::Three });
+    let mut dropped: Vec<String> = f.dropped.iter().map(|b| b.name.clone()).collect();
+    dropped.sort();
+    let mut bodies = lv_core::impact::droppable_bodies(&m);
+    bodies.sort();
+    assert_eq!(dropped, bodies);
+    // Each burnt-out group drops one booster's inert mass: 19,290 - 17,010 kg.
+    for name in ["booster1", "booster2"] {
+        let b = f.dropped.iter().find(|b| b.name == name).unwrap();
+        assert!((b.mass_kg - 2280.0).abs() < 1e-6, "{name}: {}", b.mass_kg);
+    }
+}

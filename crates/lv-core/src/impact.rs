@@ -205,21 +205,16 @@ pub fn fall(mission: &Mission, body: &DroppedBody) -> Fall {
     }
 }
 
-/// The names of the bodies a flight of `mission` can drop, in a fixed order (the stages
-/// below the last, bottom up, then the fairing): the bodies a study's impact columns are
-/// kept for, whether or not a case's flight got as far as dropping each.
+/// The names of the bodies a flight of `mission` can drop, in a fixed order (one booster
+/// of each group, `booster1`…; the stages below the last, bottom up; then the fairing): the
+/// bodies a study's impact columns are kept for, whether or not a case's flight got as far
+/// as dropping each.
 pub fn droppable_bodies(mission: &Mission) -> Vec<String> {
-    let stages = mission.vehicle.stages.len();
-    (0..stages.saturating_sub(1))
-        .map(|k| format!("stage{}", k + 1))
-        .chain(
-            mission
-                .vehicle
-                .fairing
-                .as_ref()
-                .map(|_| "fairing".to_string()),
-        )
-        .collect()
+    let vehicle = &mission.vehicle;
+    let boosters = (0..vehicle.boosters.len()).map(|g| format!("booster{}", g + 1));
+    let stages = (0..vehicle.stages.len().saturating_sub(1)).map(|k| format!("stage{}", k + 1));
+    let fairing = vehicle.fairing.as_ref().map(|_| "fairing".to_string());
+    boosters.chain(stages).chain(fairing).collect()
 }
 
 /// The falls of everything `flight` dropped, in the order they left.
