@@ -120,9 +120,10 @@ fn the_file_chooses_its_set_with_names_and_key_paths() {
 
 #[test]
 fn every_point_of_the_default_ranges_builds_for_each_committed_vehicle() {
-    // The pitch-over's shifts stop a step short of a manoeuvre of no length (Delta III's
-    // lasts 10 s: its end shifts from -9 s), the drop and the coasts after burnout short of
-    // less than none; every point of every default range is a valid mission.
+    // The pitch-over's shifts stop a step short of a manoeuvre of no length (Falcon 1's
+    // lasts from 8 to 18 s: its end shifts from -9 s) and of a start before lift-off (its
+    // start from -8 s), the drop and the coasts after burnout short of less than none;
+    // every point of every default range is a valid mission.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("missions");
     for file in [
         "minotaur1_sso.toml",
@@ -142,7 +143,7 @@ fn every_point_of_the_default_ranges_builds_for_each_committed_vehicle() {
             }
         }
     }
-    let doc = MissionDocument::from_file(&root.join("benchmarks/delta3_gto.toml")).unwrap();
+    let doc = MissionDocument::from_file(&root.join("falcon1_flight4.toml")).unwrap();
     let ranges: Vec<(String, f64, f64)> = doc
         .build()
         .unwrap()
@@ -155,7 +156,7 @@ fn every_point_of_the_default_ranges_builds_for_each_committed_vehicle() {
         ranges,
         [
             ("pitchover_end".to_string(), -9.0, 10.0),
-            ("pitchover_start".to_string(), -10.0, 9.0)
+            ("pitchover_start".to_string(), -8.0, 9.0)
         ]
     );
 }

@@ -3,7 +3,7 @@
 //! | code | meaning |
 //! |---:|---|
 //! | 0 | done as planned (also when stdout is closed early, e.g. `\| head`) |
-//! | 1 | a goal not met: `lvs target` stopped without meeting its goals |
+//! | 1 | a goal not met: `lvs target` stopped without meeting its goals, or `lvs optimize` without meeting its goals and limits or without converging |
 //! | 2 | bad input: the mission file, a table it names, an argument; nothing is written |
 //! | 3 | a flight ended in `impact` before its plan ended, or `diverged`; its outputs are written |
 //! | 4 | any other failure (an output that could not be written, for example) |
@@ -16,7 +16,8 @@ use std::process::ExitCode;
 pub const EXIT_CODES_HELP: &str = "\
 Exit codes:
   0  done as planned (also when stdout is closed early, e.g. | head)
-  1  a goal not met: lvs target stopped without meeting its goals
+  1  a goal not met: lvs target stopped without meeting its goals, or lvs optimize
+     without meeting its goals and limits or without converging
   2  bad input: the mission file, a table it names, an argument; nothing is written
   3  a flight ended in impact before its plan ended, or diverged; its outputs are written
   4  any other failure (an output that could not be written, for example)";

@@ -76,6 +76,12 @@ enum Command {
     /// given), and write the tuned mission with --out.
     #[command(after_help = error::EXIT_CODES_HELP)]
     Target(commands::target::TargetArgs),
+    /// Optimization: make the mission's [optimization] objective best (maximum final mass
+    /// or payload, least propellant or time) within the bounds of its free fields, meeting
+    /// its goals on the insertion and its limits along the flight; direct shooting with an
+    /// interior point solver on central differences.
+    #[command(after_help = error::EXIT_CODES_HELP)]
+    Optimize(commands::optimize::OptimizeArgs),
     /// Fly a verification suite and compare with its reference tools: `lvs verify nesc`
     /// (NASA's 6DOF check cases); writes nesc_comparison.csv.
     #[command(after_help = error::EXIT_CODES_HELP)]
@@ -167,6 +173,7 @@ fn main() -> ExitCode {
             study,
         } => commands::mc::run(mission.as_deref(), samples, seed, &retarget, &study),
         Command::Target(args) => commands::target::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
         Command::Check { mission } => commands::check::run(mission.as_deref()),
         Command::Plot { dir, mission } => commands::plot::run(&dir, mission.as_deref()),
         Command::Report { dir, mission } => commands::plot::report(&dir, mission.as_deref()),

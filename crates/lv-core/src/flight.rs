@@ -299,6 +299,10 @@ impl Insertion {
             GoalQuantity::Ecc => self.elements.eccentricity,
             GoalQuantity::PerigeeAltM => self.elements.perigee_altitude_m(),
             GoalQuantity::ApogeeAltM => self.elements.apogee_altitude_m(),
+            GoalQuantity::SemiMajorAxisM => self.elements.semi_major_axis_m,
+            GoalQuantity::Eccentricity => self.elements.eccentricity,
+            GoalQuantity::RaanDeg => self.elements.raan_rad.to_degrees(),
+            GoalQuantity::ArgPerigeeDeg => self.elements.arg_perigee_rad.to_degrees(),
         }
     }
 

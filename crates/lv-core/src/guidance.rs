@@ -35,11 +35,20 @@ pub enum GuidanceMode {
         /// Pitch offset, rad.
         pitch_offset_rad: f64,
     },
+    /// Pitch and yaw against time in the launch inertial frame.
+    InertialProgram {
+        /// Times, s (mission times).
+        time_s: Vec<f64>,
+        /// Elevation above the launch horizontal plane, rad.
+        pitch_rad: Vec<f64>,
+        /// Azimuth from the launch north toward east, rad.
+        yaw_rad: Vec<f64>,
+    },
 }
 
 /// The guidance law in force, as the trajectory's `phase` column names it
 /// ([`std::fmt::Display`]: `vertical`, `pitchover`, `gravity_turn`, `inertial_hold`,
-/// `pitch_program`, `local_horizontal`).
+/// `pitch_program`, `local_horizontal`, `inertial_program`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum GuidancePhase {
     /// [`GuidanceMode::Vertical`].
@@ -54,6 +63,8 @@ pub enum GuidancePhase {
     PitchProgram,
     /// [`GuidanceMode::LocalHorizontal`].
     LocalHorizontal,
+    /// [`GuidanceMode::InertialProgram`].
+    InertialProgram,
 }
 
 impl GuidancePhase {
@@ -66,6 +77,7 @@ impl GuidancePhase {
             Self::InertialHold => "inertial_hold",
             Self::PitchProgram => "pitch_program",
             Self::LocalHorizontal => "local_horizontal",
+            Self::InertialProgram => "inertial_program",
         }
     }
 }
@@ -81,7 +93,7 @@ impl GuidanceMode {
     /// pitch program); infinite if none.
     pub fn next_corner_s(&self, t_s: f64) -> f64 {
         match self {
-            Self::PitchProgram { time_s, .. } => time_s
+            Self::PitchProgram { time_s, .. } | Self::InertialProgram { time_s, .. } => time_s
                 .iter()
                 .copied()
                 .find(|&t| t > t_s)
@@ -99,6 +111,7 @@ impl GuidanceMode {
             Self::InertialHold { .. } => GuidancePhase::InertialHold,
             Self::PitchProgram { .. } => GuidancePhase::PitchProgram,
             Self::LocalHorizontal { .. } => GuidancePhase::LocalHorizontal,
+            Self::InertialProgram { .. } => GuidancePhase::InertialProgram,
         }
     }
 }
@@ -113,6 +126,8 @@ pub struct Guidance {
     earth: EarthRotation,
     /// Inclination the in-plane steering aims at, rad (None: hold the launch azimuth).
     aim_inclination_rad: Option<f64>,
+    /// The launch inertial frame: the launch site's NED frame at lift-off, fixed in ECI.
+    q_launch_ned_from_eci: Quaternion,
 }
 
 /// Time constant with which inclination steering turns the inertial velocity onto the
@@ -135,6 +150,12 @@ impl Guidance {
             aim_inclination_rad: f
                 .steering_inclination_rad
                 .or(mission.target.map(|t| t.inclination_rad)),
+            q_launch_ned_from_eci: quat_from_dcm(
+                &(mission
+                    .shape
+                    .dcm_ned_from_ecef(mission.launch_site.lat_rad, mission.launch_site.lon_rad)
+                    * mission.earth_rotation.dcm_ecef_from_eci(0.0)),
+            ),
         }
     }
 
@@ -160,6 +181,15 @@ impl Guidance {
             },
             SteeringLaw::LocalHorizontal { pitch_offset_rad } => GuidanceMode::LocalHorizontal {
                 pitch_offset_rad: *pitch_offset_rad,
+            },
+            SteeringLaw::InertialProgram {
+                time_s,
+                pitch_rad,
+                yaw_rad,
+            } => GuidanceMode::InertialProgram {
+                time_s: time_s.iter().map(|t| program_origin_s + t).collect(),
+                pitch_rad: pitch_rad.clone(),
+                yaw_rad: yaw_rad.clone(),
             },
         }
     }
@@ -218,6 +248,22 @@ impl Guidance {
             GuidanceMode::PitchProgram { time_s, pitch_rad } => {
                 let pitch = interpolate(time_s, pitch_rad, t_s);
                 self.in_plane(pitch, t_s, r_ecef, v_ecef, accel_m_s2, &c_ned_ecef, &ned)
+            }
+            GuidanceMode::InertialProgram {
+                time_s,
+                pitch_rad,
+                yaw_rad,
+            } => {
+                // Euler angles (yaw, pitch, zero roll) from the launch NED frame, which
+                // is fixed in ECI: defined straight up too, as the vertical rise's.
+                let q_body_from_launch_ned = quat_from_euler321(&Euler321 {
+                    yaw_rad: interpolate(time_s, yaw_rad, t_s),
+                    pitch_rad: interpolate(time_s, pitch_rad, t_s),
+                    roll_rad: 0.0,
+                });
+                q_body_from_launch_ned
+                    * self.q_launch_ned_from_eci
+                    * self.q_ecef_from_eci(t_s).inverse()
             }
             GuidanceMode::LocalHorizontal { pitch_offset_rad } => self.in_plane(
                 *pitch_offset_rad,

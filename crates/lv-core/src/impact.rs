@@ -167,6 +167,7 @@ pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
         dispersions: Vec::new(),
         estimates: Vec::new(),
         targeting: None,
+        optimization: None,
     }
 }
 

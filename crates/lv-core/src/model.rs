@@ -10,7 +10,12 @@ use crate::vehicle::numbered;
 use crate::vehicle::Vehicle;
 use serde::Deserialize;
 
+mod optimization;
 mod targeting;
+pub use optimization::{
+    Objective, Optimization, PathLimit, PathQuantity, DEFAULT_MAX_OPTIMIZATION_FLIGHTS,
+    DEFAULT_OPTIMIZATION_STEP, DEFAULT_OPTIMIZATION_TOLERANCE,
+};
 pub use targeting::{
     short_number, FreeSpec, GoalQuantity, GoalRequest, GoalSpec, Targeting, DEFAULT_MAX_FLIGHTS,
 };
@@ -134,6 +139,18 @@ pub enum SteeringLaw {
     LocalHorizontal {
         /// Pitch offset, rad.
         pitch_offset_rad: f64,
+    },
+    /// Pitch and yaw against time in the launch inertial frame (the launch site's NED
+    /// frame at lift-off, fixed in ECI), interpolated linearly: a continuous attitude made
+    /// for optimization.
+    InertialProgram {
+        /// Times (mission times for a phase on the clock, times since its start for one
+        /// keyed to an event), s (increasing).
+        time_s: Vec<f64>,
+        /// Elevation of the body x axis above the launch horizontal plane, rad.
+        pitch_rad: Vec<f64>,
+        /// Azimuth of the body x axis from the launch north toward east, rad.
+        yaw_rad: Vec<f64>,
     },
 }
 
@@ -472,4 +489,6 @@ pub struct Mission {
     pub estimates: Vec<(String, String)>,
     /// `[targeting]`, when the file has it.
     pub targeting: Option<Targeting>,
+    /// `[optimization]`, when the file has it.
+    pub optimization: Option<Optimization>,
 }

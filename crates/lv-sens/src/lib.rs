@@ -17,7 +17,9 @@
 //!   [`problem`]: a mission's targeting problem (free fields, bounds, goals on the
 //!   insertion) solved with it, one flight per evaluation (`lvs target`), and
 //!   [`retarget`]: a study's cases each flown open loop and then re-targeted
-//!   (`lvs sweep --retarget`).
+//!   (`lvs sweep --retarget`);
+//! - [`optimize`]: a mission's optimization problem (objective, goals, limits, free fields)
+//!   solved by direct shooting with an interior point NLP solver (`lvs optimize`).
 
 #![warn(missing_docs)]
 
@@ -26,6 +28,8 @@ pub mod executor;
 pub mod flight_output;
 pub mod mission_file;
 pub mod monte_carlo;
+#[cfg(feature = "optimize")]
+pub mod optimize;
 pub mod problem;
 pub mod record;
 pub mod retarget;

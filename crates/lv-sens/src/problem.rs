@@ -201,7 +201,7 @@ impl TargetingProblem {
                 Some(i) => Ok(self
                     .goals
                     .iter()
-                    .map(|g| i.goal_measure(g.quantity) - g.value)
+                    .map(|g| g.quantity.miss(i.goal_measure(g.quantity), g.value))
                     .collect()),
                 None => Err(format!(
                     "the flight ended without insertion (status {})",
@@ -296,5 +296,9 @@ pub fn insertion_values(i: &InsertionRecord) -> impl Fn(GoalQuantity) -> f64 + '
         GoalQuantity::Ecc => i.ecc,
         GoalQuantity::PerigeeAltM => i.perigee_alt_m,
         GoalQuantity::ApogeeAltM => i.apogee_alt_m,
+        GoalQuantity::SemiMajorAxisM => i.semi_major_axis_m,
+        GoalQuantity::Eccentricity => i.ecc,
+        GoalQuantity::RaanDeg => i.raan_deg,
+        GoalQuantity::ArgPerigeeDeg => i.arg_perigee_deg,
     }
 }

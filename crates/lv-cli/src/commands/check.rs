@@ -452,6 +452,12 @@ fn steering_phases(m: &Mission) -> String {
                 (SteeringLaw::PitchProgram { .. }, _) => {
                     "pitch_program (times from the phase start)"
                 }
+                (SteeringLaw::InertialProgram { .. }, PhaseStart::Clock { .. }) => {
+                    "inertial_program"
+                }
+                (SteeringLaw::InertialProgram { .. }, _) => {
+                    "inertial_program (times from the phase start)"
+                }
             };
             format!("phase {} {}: {law}", i + 1, p.start)
         })

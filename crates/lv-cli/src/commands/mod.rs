@@ -4,6 +4,7 @@ pub mod atmosphere;
 pub mod check;
 pub mod export;
 pub mod mc;
+pub mod optimize;
 pub mod params;
 pub mod plot;
 pub mod run;

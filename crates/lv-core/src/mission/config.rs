@@ -44,6 +44,8 @@ pub struct MissionConfig {
     pub sensitivity: SensitivityConfig,
     /// `[targeting]`: the default problem of `lvs target` and `lvs sweep --retarget`.
     pub targeting: Option<TargetingConfig>,
+    /// `[optimization]`: the problem of `lvs optimize`.
+    pub optimization: Option<OptimizationConfig>,
     /// `[dispersions]`: parameter name or key path → its Monte Carlo distribution.
     #[serde(default)]
     pub dispersions: BTreeMap<String, DispersionConfig>,
@@ -885,6 +887,17 @@ pub enum SteeringLawConfig {
         /// Pitch offset above the horizontal, deg.
         pitch_offset_deg: f64,
     },
+    /// Pitch and yaw against time in the launch inertial frame (the launch site's NED
+    /// frame at lift-off, fixed in inertial space), linearly interpolated and held outside
+    /// the table: a continuous attitude, the law `lvs optimize` tunes.
+    InertialProgram {
+        /// Times, s after lift-off (after the phase start for a phase keyed to an event).
+        time_s: Vec<f64>,
+        /// Elevation of the body x axis above the launch horizontal plane, deg.
+        pitch_deg: Vec<f64>,
+        /// Azimuth of the body x axis from the launch north toward east, deg.
+        yaw_deg: Vec<f64>,
+    },
 }
 
 /// `[integrator]`.
@@ -1048,6 +1061,47 @@ pub struct TargetingConfig {
     pub bounds: BTreeMap<String, BoundsConfig>,
     /// Most flights one targeting run may use (finite differences included).
     pub max_flights: Option<usize>,
+}
+
+/// `[optimization]`: what `lvs optimize` makes best, under which goals and limits, by
+/// changing which fields within which bounds.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizationConfig {
+    /// What is made best.
+    pub objective: crate::model::Objective,
+    /// Free fields: names (`stage4_ignition`) or key paths; a key path to an array of
+    /// numbers (`flight.steering[0].law.pitch_deg`) frees each of its entries.
+    pub free: Vec<String>,
+    /// `[optimization.goals]`: insertion quantity → value and tolerance, as
+    /// `[targeting.goals]`.
+    #[serde(default)]
+    pub goals: BTreeMap<String, GoalConfig>,
+    /// `[optimization.bounds]`: free field (as written in `free`, or one entry of a freed
+    /// array) → bounds.
+    #[serde(default)]
+    pub bounds: BTreeMap<String, BoundsConfig>,
+    /// `[optimization.limits]`: limits along the flight.
+    #[serde(default)]
+    pub limits: LimitsConfig,
+    /// Most flights (finite differences included).
+    pub max_flights: Option<usize>,
+    /// Central-difference step as a fraction of each free field's scale.
+    pub relative_step: Option<f64>,
+    /// Convergence tolerance on the scaled KKT conditions.
+    pub tolerance: Option<f64>,
+}
+
+/// `[optimization.limits]`: the largest value each quantity may reach over the flight.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsConfig {
+    /// Dynamic pressure, Pa.
+    pub max_qbar_pa: Option<f64>,
+    /// Dynamic pressure times total angle of attack, Pa·deg.
+    pub max_qalpha_pa_deg: Option<f64>,
+    /// Axial acceleration, g0.
+    pub max_axial_accel_g: Option<f64>,
 }
 
 /// One goal of `[targeting.goals]`, in the quantity's unit.

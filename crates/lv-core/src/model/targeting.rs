@@ -28,11 +28,20 @@ pub enum GoalQuantity {
     PerigeeAltM,
     /// Apogee altitude above the equatorial radius, m.
     ApogeeAltM,
+    /// Semi-major axis, m.
+    SemiMajorAxisM,
+    /// The osculating eccentricity wherever the insertion is on the orbit (unlike
+    /// [`GoalQuantity::Ecc`]; not smooth at e = 0, so for eccentric orbits).
+    Eccentricity,
+    /// Right ascension of the ascending node, deg (its miss is wrapped to ±180°).
+    RaanDeg,
+    /// Argument of perigee, deg (its miss is wrapped to ±180°).
+    ArgPerigeeDeg,
 }
 
 impl GoalQuantity {
     /// Every quantity, in report order.
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; 13] = [
         Self::AltGeodeticM,
         Self::RadialAltM,
         Self::MeanAltM,
@@ -42,6 +51,10 @@ impl GoalQuantity {
         Self::Ecc,
         Self::PerigeeAltM,
         Self::ApogeeAltM,
+        Self::SemiMajorAxisM,
+        Self::Eccentricity,
+        Self::RaanDeg,
+        Self::ArgPerigeeDeg,
     ];
 
     /// The name, as in the insertion columns of `sweep.csv` and the keys of
@@ -57,6 +70,27 @@ impl GoalQuantity {
             Self::Ecc => "ecc",
             Self::PerigeeAltM => "perigee_alt_m",
             Self::ApogeeAltM => "apogee_alt_m",
+            Self::SemiMajorAxisM => "semi_major_axis_m",
+            Self::Eccentricity => "eccentricity",
+            Self::RaanDeg => "raan_deg",
+            Self::ArgPerigeeDeg => "arg_perigee_deg",
+        }
+    }
+
+    /// The miss `measured − wanted`, in the quantity's unit; for the node and the argument
+    /// of perigee the difference wrapped to (−180°, 180°].
+    pub fn miss(self, measured: f64, wanted: f64) -> f64 {
+        let d = measured - wanted;
+        match self {
+            Self::RaanDeg | Self::ArgPerigeeDeg => {
+                let w = d.rem_euclid(360.0);
+                if w > 180.0 {
+                    w - 360.0
+                } else {
+                    w
+                }
+            }
+            _ => d,
         }
     }
 
@@ -66,15 +100,19 @@ impl GoalQuantity {
     }
 
     /// Tolerance when none is given, in the quantity's unit: 50 m for the altitudes at
-    /// insertion and the mean altitude, 0.5 m/s, 0.005°, 0.005°, 0.0005, 100 m for perigee
-    /// and apogee (half the targeting accuracy an upper stage is expected to reach).
+    /// insertion and the mean altitude, 0.5 m/s, 0.005°, 0.005°, 0.0005, 100 m for perigee,
+    /// apogee and the semi-major axis, 1e-4 for the eccentricity, 0.005° for the node and
+    /// the argument of perigee (half the targeting accuracy an upper stage is expected to
+    /// reach).
     pub fn default_tolerance(self) -> f64 {
         match self {
             Self::AltGeodeticM | Self::RadialAltM | Self::MeanAltM => 50.0,
             Self::VInertialMps => 0.5,
             Self::GammaInertialDeg | Self::InclinationDeg => 0.005,
             Self::Ecc => 5e-4,
-            Self::PerigeeAltM | Self::ApogeeAltM => 100.0,
+            Self::PerigeeAltM | Self::ApogeeAltM | Self::SemiMajorAxisM => 100.0,
+            Self::Eccentricity => 1e-4,
+            Self::RaanDeg | Self::ArgPerigeeDeg => 0.005,
         }
     }
 
@@ -94,6 +132,9 @@ impl GoalQuantity {
             Self::Ecc => target.map(|t| t.eccentricity),
             Self::PerigeeAltM => target.map(Target::perigee_altitude_m),
             Self::ApogeeAltM => target.map(Target::apogee_altitude_m),
+            Self::SemiMajorAxisM => target.map(|t| t.mean_altitude_m + t.reference_radius_m),
+            Self::Eccentricity => target.map(|t| t.eccentricity),
+            Self::RaanDeg | Self::ArgPerigeeDeg => None,
         }
     }
 }

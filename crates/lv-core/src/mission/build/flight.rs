@@ -26,31 +26,39 @@ pub(super) fn build_flight(
             ))
         }
     };
-    let pitchover = match (&f.pitchover, initial) {
-        (Some(p), _) => {
-            let start = ck.non_negative("flight.pitchover.start_s", p.start_s)?;
-            let end = ck.non_negative("flight.pitchover.end_s", p.end_s)?;
-            if end <= start {
-                return Err(ck.err(
-                    "flight.pitchover.end_s",
-                    format!("must be later than flight.pitchover.start_s ({start}), got {end}"),
-                ));
+    let pitchover =
+        match (&f.pitchover, initial) {
+            (Some(p), _) => {
+                let start = ck.non_negative("flight.pitchover.start_s", p.start_s)?;
+                let end = ck.non_negative("flight.pitchover.end_s", p.end_s)?;
+                if end <= start {
+                    return Err(ck.err(
+                        "flight.pitchover.end_s",
+                        format!("must be later than flight.pitchover.start_s ({start}), got {end}"),
+                    ));
+                }
+                let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
+                Some(Pitchover {
+                    start_s: start,
+                    end_s: end,
+                    angle_rad: angle.to_radians(),
+                })
             }
-            let angle = ck.range("flight.pitchover.angle_deg", p.angle_deg, 0.0, 89.0)?;
-            Some(Pitchover {
-                start_s: start,
-                end_s: end,
-                angle_rad: angle.to_radians(),
-            })
-        }
-        (None, Some(_)) => None,
-        (None, None) => {
-            return Err(ck.err(
+            (None, Some(_)) => None,
+            // A steering law from lift-off (an optimized program) needs no pitch-over.
+            (None, None)
+                if f.steering
+                    .first()
+                    .is_some_and(|s| s.start.is_none() && s.start_s == Some(0.0)) =>
+            {
+                None
+            }
+            (None, None) => return Err(ck.err(
                 "flight.pitchover",
-                "a launch from the pad needs a pitch-over (or give [initial_state])",
-            ))
-        }
-    };
+                "a launch from the pad needs a pitch-over (or give [initial_state], or a steering \
+                 phase from start_s = 0)",
+            )),
+        };
     let initial_state = initial
         .map(|i| -> Result<InitialState, MissionError> {
             let finite3 = |k: &str, v: [f64; 3]| {
@@ -310,24 +318,25 @@ pub(super) fn build_flight(
                 }
             }
             SteeringLawConfig::PitchProgram { time_s, pitch_deg } => {
-                if time_s.len() != pitch_deg.len() || time_s.is_empty() {
-                    return Err(ck.err(
-                        &format!("{key}.law"),
-                        "time_s and pitch_deg need the same, non-zero number of entries",
-                    ));
-                }
-                if let Some(j) = crate::vehicle::first_non_increasing(time_s) {
-                    return Err(ck.err(
-                        &format!("{key}.law.time_s[{}]", j + 1),
-                        "times must increase strictly",
-                    ));
-                }
-                for (j, v) in pitch_deg.iter().enumerate() {
-                    ck.range(&format!("{key}.law.pitch_deg[{j}]"), *v, -90.0, 90.0)?;
-                }
+                let angles = node_angles_rad(ck, &key, time_s, &[("pitch_deg", pitch_deg, 90.0)])?;
+                let [pitch_rad] = <[Vec<f64>; 1]>::try_from(angles).expect("one column");
                 SteeringLaw::PitchProgram {
                     time_s: time_s.clone(),
-                    pitch_rad: pitch_deg.iter().map(|v| v.to_radians()).collect(),
+                    pitch_rad,
+                }
+            }
+            SteeringLawConfig::InertialProgram {
+                time_s,
+                pitch_deg,
+                yaw_deg,
+            } => {
+                let columns = [("pitch_deg", pitch_deg, 90.0), ("yaw_deg", yaw_deg, 360.0)];
+                let angles = node_angles_rad(ck, &key, time_s, &columns)?;
+                let [pitch_rad, yaw_rad] = <[Vec<f64>; 2]>::try_from(angles).expect("two columns");
+                SteeringLaw::InertialProgram {
+                    time_s: time_s.clone(),
+                    pitch_rad,
+                    yaw_rad,
                 }
             }
         };
@@ -507,4 +516,44 @@ fn build_event_start(
         offset_s: ck.non_negative(&format!("{key}.start.offset_s"), e.offset_s)?,
         burn,
     })
+}
+
+/// A steering table's angle columns (name, degrees, largest magnitude) in rad, checked
+/// against its node times: as many entries as times (at least one), times increasing
+/// strictly, each angle within ± its limit; errors name `{key}.law…`.
+fn node_angles_rad(
+    ck: &Checker,
+    key: &str,
+    time_s: &[f64],
+    columns: &[(&str, &Vec<f64>, f64)],
+) -> Result<Vec<Vec<f64>>, MissionError> {
+    if time_s.is_empty() || columns.iter().any(|(_, c, _)| c.len() != time_s.len()) {
+        let names: Vec<&str> = columns.iter().map(|(n, _, _)| *n).collect();
+        return Err(ck.err(
+            &format!("{key}.law"),
+            format!(
+                "time_s and {} need the same, non-zero number of entries",
+                names.join(" and ")
+            ),
+        ));
+    }
+    if let Some(j) = crate::vehicle::first_non_increasing(time_s) {
+        return Err(ck.err(
+            &format!("{key}.law.time_s[{}]", j + 1),
+            "times must increase strictly",
+        ));
+    }
+    columns
+        .iter()
+        .map(|(name, values, limit)| {
+            values
+                .iter()
+                .enumerate()
+                .map(|(j, v)| {
+                    ck.range(&format!("{key}.law.{name}[{j}]"), *v, -limit, *limit)
+                        .map(f64::to_radians)
+                })
+                .collect()
+        })
+        .collect()
 }

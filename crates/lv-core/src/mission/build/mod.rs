@@ -6,6 +6,7 @@
 //! rest (launch, target, integrator, dynamics) is here.
 
 mod flight;
+mod optimization;
 mod planet;
 mod studies;
 mod targeting;
@@ -137,6 +138,11 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         .as_ref()
         .map(|t| build_targeting(&ck, t, &doc.value, target.as_ref()))
         .transpose()?;
+    let optimization = c
+        .optimization
+        .as_ref()
+        .map(|o| optimization::build_optimization(&ck, o, &doc.value, target.as_ref()))
+        .transpose()?;
     Ok(Mission {
         name: c.name.clone(),
         launch_site: Geodetic::from_degrees(l.latitude_deg, l.longitude_deg, l.altitude_m),
@@ -159,6 +165,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         dispersions,
         estimates,
         targeting,
+        optimization,
     })
 }
 

@@ -55,20 +55,26 @@ pub(super) fn build_targeting(
         max_flights: t.max_flights.unwrap_or(DEFAULT_MAX_FLIGHTS),
     };
     targeting.free = free_parameters(ck, &targeting, &t.free, "targeting.free", doc)?;
-    let requests: Vec<GoalRequest> = t
-        .goals
+    let requests = goal_requests(&t.goals);
+    targeting.goals = goals(ck, &requests, "targeting.goals", None, target)?;
+    if !targeting.free.is_empty() {
+        check_max_flights(ck, &targeting)?;
+    }
+    Ok(targeting)
+}
+
+/// A file's goals table (`[targeting.goals]`, `[optimization.goals]`) as requests.
+pub(super) fn goal_requests(
+    table: &std::collections::BTreeMap<String, crate::mission::config::GoalConfig>,
+) -> Vec<GoalRequest> {
+    table
         .iter()
         .map(|(q, g)| GoalRequest {
             quantity: q.clone(),
             value: g.value,
             tolerance: g.tolerance,
         })
-        .collect();
-    targeting.goals = goals(ck, &requests, None, target)?;
-    if !targeting.free.is_empty() {
-        check_max_flights(ck, &targeting)?;
-    }
-    Ok(targeting)
+        .collect()
 }
 
 /// The free parameters named in `names` (from `free_key`: `targeting.free` or `--free`),
@@ -112,21 +118,20 @@ pub(super) fn free_parameters(
     Ok(free)
 }
 
-/// The goals asked for in `requests`: from `[targeting.goals]` when `flag` is `None`, else
+/// The goals asked for in `requests`: from the file's `table` (`targeting.goals`) when
+/// `flag` is `None`, else
 /// from the command-line flag named (`--goal`). A value left out is the `[target]` one, a
 /// tolerance left out the quantity's default.
 pub(super) fn goals(
     ck: &Checker,
     requests: &[GoalRequest],
+    table: &str,
     flag: Option<&str>,
     target: Option<&Target>,
 ) -> Result<Vec<GoalSpec>, MissionError> {
     let mut goals: Vec<GoalSpec> = Vec::with_capacity(requests.len());
     for r in requests {
-        let key = flag.map_or_else(
-            || key_in_table("targeting.goals", &r.quantity),
-            String::from,
-        );
+        let key = flag.map_or_else(|| key_in_table(table, &r.quantity), String::from);
         let names = GoalQuantity::ALL.map(GoalQuantity::name).join(", ");
         let quantity = GoalQuantity::from_name(&r.quantity).ok_or_else(|| {
             ck.err(
@@ -219,7 +224,13 @@ pub(super) fn targeting_problem(
         }
     }
     if let Some(requests) = goal_requests {
-        t.goals = goals(ck, requests, Some("--goal"), mission.target.as_ref())?;
+        t.goals = goals(
+            ck,
+            requests,
+            "targeting.goals",
+            Some("--goal"),
+            mission.target.as_ref(),
+        )?;
     }
     if t.goals.is_empty() {
         return Err(ck.err(
