@@ -14,7 +14,7 @@ mod optimization;
 mod targeting;
 pub use optimization::{
     Objective, Optimization, PathLimit, PathQuantity, DEFAULT_MAX_OPTIMIZATION_FLIGHTS,
-    DEFAULT_OPTIMIZATION_STEP, DEFAULT_OPTIMIZATION_TOLERANCE,
+    DEFAULT_OPTIMIZATION_STEP, DEFAULT_OPTIMIZATION_TOLERANCE, PAYLOAD_MASS_FIELD,
 };
 pub use targeting::{
     short_number, FreeSpec, GoalQuantity, GoalRequest, GoalSpec, Targeting, DEFAULT_MAX_FLIGHTS,

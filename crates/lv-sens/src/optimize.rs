@@ -210,7 +210,7 @@ fn read_point(problem: &Optimization, x: &[f64], flight: &Flight) -> Point {
     let final_mass = mass_at(flight, ins.t_s);
     let objective = match problem.objective {
         Objective::MaxFinalMass => final_mass,
-        Objective::MaxPayload => payload_index(problem).map(|k| x[k]),
+        Objective::MaxPayload => problem.payload_index().map(|k| x[k]),
         Objective::MinPropellant => {
             let liftoff = flight.rows.first().map(|r| r.diagnostics.mass.mass_kg);
             let dropped: f64 = flight
@@ -226,7 +226,7 @@ fn read_point(problem: &Optimization, x: &[f64], flight: &Flight) -> Point {
     let misses = problem
         .goals
         .iter()
-        .map(|g| g.quantity.miss(ins.goal_value(g.quantity), g.value))
+        .map(|g| g.quantity.miss(ins.goal_measure(g.quantity), g.value))
         .collect();
     let limit_values = problem
         .limits
@@ -257,22 +257,7 @@ fn mass_at(flight: &Flight, t_s: f64) -> Option<f64> {
         .map(|r| r.diagnostics.mass.mass_kg)
 }
 
-/// Where the payload mass is among the free parameters.
-pub fn payload_index(problem: &Optimization) -> Option<usize> {
-    problem
-        .free
-        .iter()
-        .position(|f| f.path.to_string() == "vehicle.payload.mass_kg")
-}
-
 impl Shooting<'_> {
-    fn x_of(&self, u: &[f64]) -> Vec<f64> {
-        u.iter()
-            .zip(&self.problem.free)
-            .map(|(u, f)| u * f.scale)
-            .collect()
-    }
-
     fn n_constraints(&self) -> usize {
         self.problem.goals.len() + self.problem.limits.len()
     }
@@ -364,7 +349,7 @@ impl Shooting<'_> {
             for sign in [1.0, -1.0] {
                 let mut v = u.to_vec();
                 v[i] += sign * h;
-                xs.push(self.x_of(&v));
+                xs.push(field_values(self.problem, &v));
             }
         }
         let pts = self.points(&xs)?;
@@ -389,7 +374,8 @@ impl Shooting<'_> {
     }
 
     fn point(&self, u: &[f64]) -> Option<Point> {
-        self.points(&[self.x_of(u)]).and_then(|mut v| v.pop())
+        self.points(&[field_values(self.problem, u)])
+            .and_then(|mut v| v.pop())
     }
 }
 
@@ -530,7 +516,7 @@ pub fn optimize(
     };
     let result = ripopt::solve(&shooting, &options);
     let state = shooting.state.into_inner();
-    let x_end = shooting_x(problem, &result.x);
+    let x_end = field_values(problem, &result.x);
     let end = state.points.get(&bits(&x_end)).cloned();
     let outcome = if state.exhausted {
         Outcome::BudgetExhausted
@@ -590,7 +576,8 @@ pub fn optimize(
     })
 }
 
-fn shooting_x(problem: &Optimization, u: &[f64]) -> Vec<f64> {
+/// The free fields' values (their units) at the scaled program's variables `u`.
+fn field_values(problem: &Optimization, u: &[f64]) -> Vec<f64> {
     u.iter()
         .zip(&problem.free)
         .map(|(u, f)| u * f.scale)

@@ -118,6 +118,18 @@ pub struct Optimization {
     pub tolerance: f64,
 }
 
+/// The field a `max_payload` optimization frees and maximizes.
+pub const PAYLOAD_MASS_FIELD: &str = "vehicle.payload.mass_kg";
+
+impl Optimization {
+    /// Where the payload mass ([`PAYLOAD_MASS_FIELD`]) is among the free fields.
+    pub fn payload_index(&self) -> Option<usize> {
+        self.free
+            .iter()
+            .position(|f| f.path.to_string() == PAYLOAD_MASS_FIELD)
+    }
+}
+
 /// Flights an optimization may use when `[optimization] max_flights` is not given.
 pub const DEFAULT_MAX_OPTIMIZATION_FLIGHTS: usize = 20_000;
 /// Central-difference step as a fraction of a free parameter's scale, by default.

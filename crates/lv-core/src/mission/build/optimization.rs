@@ -8,6 +8,7 @@ use crate::mission::config::{BoundsConfig, OptimizationConfig};
 use crate::model::{
     FreeSpec, Objective, Optimization, PathLimit, PathQuantity, Target,
     DEFAULT_MAX_OPTIMIZATION_FLIGHTS, DEFAULT_OPTIMIZATION_STEP, DEFAULT_OPTIMIZATION_TOLERANCE,
+    PAYLOAD_MASS_FIELD,
 };
 use crate::params::{as_f64, key_in_table, KeyPath, KeySegment, Parameter};
 use toml::Value;
@@ -97,16 +98,6 @@ pub(super) fn build_optimization(
     if free.is_empty() {
         return Err(ck.err("optimization.free", "no free fields"));
     }
-    if o.objective == Objective::MaxPayload
-        && !free
-            .iter()
-            .any(|f| f.path.to_string() == "vehicle.payload.mass_kg")
-    {
-        return Err(ck.err(
-            "optimization.objective",
-            "max_payload needs vehicle.payload.mass_kg among the free fields",
-        ));
-    }
     let goals = goals(
         ck,
         &goal_requests(&o.goals),
@@ -151,7 +142,7 @@ pub(super) fn build_optimization(
         1e-12,
         1e-1,
     )?;
-    Ok(Optimization {
+    let optimization = Optimization {
         objective: o.objective,
         free,
         goals,
@@ -159,7 +150,14 @@ pub(super) fn build_optimization(
         max_flights,
         relative_step,
         tolerance,
-    })
+    };
+    if o.objective == Objective::MaxPayload && optimization.payload_index().is_none() {
+        return Err(ck.err(
+            "optimization.objective",
+            format!("max_payload needs {PAYLOAD_MASS_FIELD} among the free fields"),
+        ));
+    }
+    Ok(optimization)
 }
 
 /// The bounds written for `name` (as in `free`), else for its key path.
