@@ -3,6 +3,9 @@
 //! gravity turn read at the nodes), the optimum mass at cutoff against the published
 //! optimum, and the tuned mission flown again, by itself and with another integrator.
 
+mod common;
+
+use common::{array_field, launch_frame_axis, ned_axis, node_table};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::MissionDocument;
@@ -110,40 +113,17 @@ fn val_delta3_optimum_is_within_0p1_percent_of_the_published_one_and_flies_on_ta
     );
 }
 
-/// Linear interpolation in a node table, held outside it.
-fn table(ts: &[f64], vs: &[f64], t: f64) -> f64 {
-    if t <= ts[0] {
-        return vs[0];
-    }
-    let i = ts.partition_point(|&a| a <= t).min(ts.len() - 1);
-    if t >= ts[ts.len() - 1] {
-        return vs[vs.len() - 1];
-    }
-    vs[i - 1] + (vs[i] - vs[i - 1]) * (t - ts[i - 1]) / (ts[i] - ts[i - 1])
-}
-
 #[test]
 fn val_inertial_program_points_the_body_axis_where_the_table_says_in_every_row() {
     // Each row's attitude (Euler angles from its own local NED frame) turned into the
     // launch inertial frame (the pad's NED frame at lift-off, fixed in ECI) through ECEF and
     // ECI: the elevation and azimuth of the body x axis there are the program's, at the
     // row's time, until cutoff.
-    use lv_core::frames::Vector3;
     use lv_core::guidance::GuidancePhase;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/benchmarks/delta3_gto.toml");
     let doc = MissionDocument::from_file(&path).unwrap();
     let m = doc.build().unwrap();
-    let read = |key: &str| -> Vec<f64> {
-        KeyPath::parse(key)
-            .unwrap()
-            .get(&doc.value)
-            .unwrap()
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_float().unwrap())
-            .collect()
-    };
+    let read = |key: &str| array_field(&doc, key);
     let law = "flight.steering[0].law";
     let (ts, pitch, yaw) = (
         read(&format!("{law}.time_s")),
@@ -152,10 +132,6 @@ fn val_inertial_program_points_the_body_axis_where_the_table_says_in_every_row()
     );
     let f = fly(&m, FlightOptions { dof: Dof::Three });
     let cutoff = f.insertion.as_ref().unwrap().t_s;
-    let c_launch_from_eci = m
-        .shape
-        .dcm_ned_from_ecef(m.launch_site.lat_rad, m.launch_site.lon_rad)
-        * m.earth_rotation.dcm_ecef_from_eci(0.0);
     let mut worst: f64 = 0.0;
     let mut rows = 0;
     // (The lift-off row is the pad's, before the program's phase starts at 0 s.)
@@ -164,20 +140,10 @@ fn val_inertial_program_points_the_body_axis_where_the_table_says_in_every_row()
         .iter()
         .filter(|r| r.t_s <= cutoff && r.phase == GuidancePhase::InertialProgram);
     for r in program {
-        let (th, ps) = (r.euler_ned.pitch_rad, r.euler_ned.yaw_rad);
-        let x_ned = Vector3::new(th.cos() * ps.cos(), th.cos() * ps.sin(), -th.sin());
-        let x_ecef = m
-            .shape
-            .dcm_ned_from_ecef(r.geodetic.lat_rad, r.geodetic.lon_rad)
-            .transpose()
-            * x_ned;
-        let x = c_launch_from_eci * (m.earth_rotation.dcm_eci_from_ecef(r.t_s) * x_ecef);
-        let want_pitch = table(&ts, &pitch, r.t_s).to_radians();
-        let want_yaw = table(&ts, &yaw, r.t_s).to_radians();
-        let want = Vector3::new(
-            want_pitch.cos() * want_yaw.cos(),
-            want_pitch.cos() * want_yaw.sin(),
-            -want_pitch.sin(),
+        let x = launch_frame_axis(&m, r);
+        let want = ned_axis(
+            node_table(&ts, &pitch, r.t_s).to_radians(),
+            node_table(&ts, &yaw, r.t_s).to_radians(),
         );
         worst = worst.max((x - want).norm());
         rows += 1;

@@ -2,13 +2,14 @@
 //! `lvs` command line (lv-core and lv-sens), not a second one.
 //!
 //! Kept thin: missions and their flights ([`mission`]), studies run in parallel in Rust
-//! with the GIL released ([`studies`]), the environment models vectorized over arrays
+//! with the GIL released ([`studies`]), trajectory optimization ([`optimize`]), the environment models vectorized over arrays
 //! ([`environment`]) and the exception tree ([`errors`]). Tables come back as the CLI's
 //! own CSV text or as NumPy arrays; the pure-Python package turns them into pandas.
 
 mod environment;
 mod errors;
 mod mission;
+mod optimize;
 mod studies;
 
 use pyo3::prelude::*;
@@ -23,6 +24,7 @@ fn _lvs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::sweep_csv, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_csv, m)?)?;
     m.add_function(wrap_pyfunction!(studies::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(environment::atmosphere, m)?)?;
     m.add_function(wrap_pyfunction!(environment::geodetic_to_ecef, m)?)?;
     m.add_function(wrap_pyfunction!(environment::ecef_to_geodetic, m)?)?;

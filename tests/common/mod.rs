@@ -47,6 +47,61 @@ pub fn event_time(
         .t_s
 }
 
+/// The body x axis of a trajectory row in the launch inertial frame (the pad's NED frame at
+/// lift-off, fixed in ECI), from the row's Euler angles in its own local NED frame through
+/// ECEF and ECI: the axis an `inertial_program` steering law points.
+pub fn launch_frame_axis(
+    m: &lv_core::mission::Mission,
+    r: &lv_core::flight::TrajectoryRow,
+) -> lv_core::frames::Vector3 {
+    let c_launch_from_eci = m
+        .shape
+        .dcm_ned_from_ecef(m.launch_site.lat_rad, m.launch_site.lon_rad)
+        * m.earth_rotation.dcm_ecef_from_eci(0.0);
+    let (th, ps) = (r.euler_ned.pitch_rad, r.euler_ned.yaw_rad);
+    let x_ned = lv_core::frames::Vector3::new(th.cos() * ps.cos(), th.cos() * ps.sin(), -th.sin());
+    let x_ecef = m
+        .shape
+        .dcm_ned_from_ecef(r.geodetic.lat_rad, r.geodetic.lon_rad)
+        .transpose()
+        * x_ned;
+    c_launch_from_eci * (m.earth_rotation.dcm_eci_from_ecef(r.t_s) * x_ecef)
+}
+
+/// The unit vector at elevation `pitch_rad` and azimuth `yaw_rad` in a NED frame.
+pub fn ned_axis(pitch_rad: f64, yaw_rad: f64) -> lv_core::frames::Vector3 {
+    lv_core::frames::Vector3::new(
+        pitch_rad.cos() * yaw_rad.cos(),
+        pitch_rad.cos() * yaw_rad.sin(),
+        -pitch_rad.sin(),
+    )
+}
+
+/// The numbers of the array at `key` in a mission document (a steering law's nodes).
+pub fn array_field(doc: &lv_core::mission::MissionDocument, key: &str) -> Vec<f64> {
+    lv_core::params::KeyPath::parse(key)
+        .unwrap()
+        .get(&doc.value)
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect()
+}
+
+/// Linear interpolation in a node table, held outside it.
+pub fn node_table(ts: &[f64], vs: &[f64], t: f64) -> f64 {
+    if t <= ts[0] {
+        return vs[0];
+    }
+    if t >= ts[ts.len() - 1] {
+        return vs[vs.len() - 1];
+    }
+    let i = ts.partition_point(|&a| a <= t);
+    vs[i - 1] + (vs[i] - vs[i - 1]) * (t - ts[i - 1]) / (ts[i] - ts[i - 1])
+}
+
 /// The Delta III benchmark vehicle's table (Betts, Example 6.15;
 /// `../shared/benchmarks/delta3-gto.md`): masses in kg, thrusts in N, burn times in s.
 pub mod delta3 {

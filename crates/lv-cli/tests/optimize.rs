@@ -123,3 +123,87 @@ fn a_flight_budget_too_small_for_one_step_is_bad_input() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("--max-flights"), "{err}");
 }
+
+#[test]
+fn sweep_optimize_writes_each_cases_optimum_and_prints_the_exchange_ratios() {
+    // The rocket equation's two-stage vehicle (its ratios are checked against the closed
+    // form in tests/val_exchange_ratios.rs): two cases each side of stage 1's inert mass.
+    let mission = missions_dir().join("../tests/fixtures/two_stage_vacuum.toml");
+    let dir = temp_dir("sweep-optimize");
+    let out = lvs(&[
+        "sweep",
+        mission.to_str().unwrap(),
+        "--param",
+        "stage1_inert_mass",
+        "--values",
+        "-20,-10,10,20",
+        "--optimize",
+        "--dof",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("nominal optimum payload_mass_kg = "),
+        "{text}"
+    );
+    assert!(text.contains("exchange ratios"), "{text}");
+    let ratio_line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("stage1_inert_mass") && l.contains(" per kg"))
+        .unwrap_or_else(|| panic!("no ratio line in {text}"));
+    let ratio: f64 = ratio_line
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((ratio + 0.10535).abs() < 1e-4, "{ratio_line}");
+
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+    };
+    let (status, optimum, d_optimum, ratio, change) = (
+        col("optimize_status"),
+        col("optimum_payload_mass_kg"),
+        col("d_optimum_payload_mass_kg"),
+        col("exchange_ratio"),
+        col("change_vehicle.payload.mass_kg"),
+    );
+    col("optimized_v_inertial_mps");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5, "the nominal and four cases");
+    let nominal: f64 = rows[0][optimum].parse().unwrap();
+    for (k, (row, delta)) in rows[1..].iter().zip([-20.0, -10.0, 10.0, 20.0]).enumerate() {
+        assert_eq!(row[status], "optimal", "case {}", k + 1);
+        let value: f64 = row[optimum].parse().unwrap();
+        let d: f64 = row[d_optimum].parse().unwrap();
+        let r: f64 = row[ratio].parse().unwrap();
+        let c: f64 = row[change].parse().unwrap();
+        // Each row's numbers describe the same optimum: its change from the nominal's
+        // (the nominal row's optimum is the same solve again, to its tolerance), its
+        // ratio, and the free payload's change.
+        assert!((value - nominal - d).abs() < 1e-4, "case {}", k + 1);
+        assert!((d / delta - r).abs() < 1e-9, "case {}", k + 1);
+        assert!(
+            (c - d).abs() < 1e-9,
+            "case {}: the payload is the objective",
+            k + 1
+        );
+        // One-sided, each is off the slope by half the curvature times its step: the
+        // same size either side, of opposite signs.
+        assert!((r + 0.10535).abs() < 1e-3, "case {}: {r}", k + 1);
+    }
+}

@@ -14,7 +14,7 @@ use crate::dynamics::{
 use crate::error::FlightError;
 use crate::frames::{
     dcm_from_quat, euler321_from_quat, flight_path_angle_rad, heading_rad, quat_from_dcm,
-    quat_from_euler321, total_angle_of_attack_rad, Euler321, Geodetic, Vector3,
+    quat_from_euler321, total_angle_of_attack_rad, EarthRotation, Euler321, Geodetic, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode, GuidancePhase};
 use crate::integrate::{
@@ -347,6 +347,32 @@ pub struct Flight {
     pub dropped: Vec<DroppedBody>,
     /// The planet it flew over (what the outputs' impact points need).
     pub planet: crate::iip::Planet,
+}
+
+impl Flight {
+    /// The largest rate of the attitude flown (the command, in 3DOF) in inertial space while
+    /// thrust acts, rad/s, and when (the later row's time), s: the rotation angle between
+    /// consecutive rows that both have thrust, over their time step. Rows at one time (a
+    /// law's step at an event) are not a rate and are left out; (0, 0) without two such
+    /// rows. At the output interval this is each interval's mean rate, so a
+    /// piecewise-linear program's is its steepest segment's.
+    pub fn max_attitude_rate_under_thrust(&self, earth: &EarthRotation) -> (f64, f64) {
+        let inertial = |r: &TrajectoryRow| {
+            r.diagnostics.q_body_from_ecef * quat_from_dcm(&earth.dcm_ecef_from_eci(r.t_s))
+        };
+        self.rows
+            .windows(2)
+            .filter(|w| {
+                w[1].t_s > w[0].t_s
+                    && w[0].diagnostics.thrust_n > 0.0
+                    && w[1].diagnostics.thrust_n > 0.0
+            })
+            .map(|w| {
+                let angle = inertial(&w[0]).angle_to(&inertial(&w[1]));
+                (angle / (w[1].t_s - w[0].t_s), w[1].t_s)
+            })
+            .fold((0.0, 0.0), |best, r| if r.0 > best.0 { r } else { best })
+    }
 }
 
 /// Options of one run.
@@ -1372,7 +1398,12 @@ impl<'m> Simulation<'m> {
     /// Enters steering phase `i`; a pitch program of a phase keyed to an event counts its
     /// times from now.
     fn start_steering(&mut self, i: usize) {
-        let q = RigidBodyState::unpack(&self.x).q_body_from_ecef;
+        // The attitude flown now: the 6DOF state's, or in 3DOF the law's command (the
+        // 3DOF state carries no attitude of its own).
+        let q = crate::dynamics::derivative(&self.context(), self.t_s, &self.x).map_or(
+            RigidBodyState::unpack(&self.x).q_body_from_ecef,
+            |(_, d)| d.q_body_from_ecef,
+        );
         let phase = &self.mission.flight.steering[i];
         let origin_s = match phase.start {
             PhaseStart::Clock { .. } => 0.0,

@@ -3,11 +3,11 @@
 //! ([`crate::control`]) follows them.
 
 use crate::frames::{
-    quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, EarthRotation, Euler321,
-    Matrix3, Quaternion, Vector3,
+    dcm_from_quat, quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, EarthRotation,
+    Euler321, Matrix3, Quaternion, Vector3,
 };
 use crate::model::{Mission, SteeringLaw};
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// The law in force, with what it needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +44,21 @@ pub enum GuidanceMode {
         /// Azimuth from the launch north toward east, rad.
         yaw_rad: Vec<f64>,
     },
+    /// tan θ = (a + b τ) / (c + d τ) in the launch inertial frame, τ = t − origin.
+    BilinearTangent {
+        /// The phase start, s (mission time).
+        origin_s: f64,
+        /// a.
+        a: f64,
+        /// b, 1/s.
+        b_per_s: f64,
+        /// c.
+        c: f64,
+        /// d, 1/s.
+        d_per_s: f64,
+        /// Azimuth from the launch north toward east, rad.
+        yaw_rad: f64,
+    },
 }
 
 /// The guidance law in force, as the trajectory's `phase` column names it
@@ -65,6 +80,8 @@ pub enum GuidancePhase {
     LocalHorizontal,
     /// [`GuidanceMode::InertialProgram`].
     InertialProgram,
+    /// [`GuidanceMode::BilinearTangent`].
+    BilinearTangent,
 }
 
 impl GuidancePhase {
@@ -78,6 +95,7 @@ impl GuidancePhase {
             Self::PitchProgram => "pitch_program",
             Self::LocalHorizontal => "local_horizontal",
             Self::InertialProgram => "inertial_program",
+            Self::BilinearTangent => "bilinear_tangent",
         }
     }
 }
@@ -112,6 +130,7 @@ impl GuidanceMode {
             Self::PitchProgram { .. } => GuidancePhase::PitchProgram,
             Self::LocalHorizontal { .. } => GuidancePhase::LocalHorizontal,
             Self::InertialProgram { .. } => GuidancePhase::InertialProgram,
+            Self::BilinearTangent { .. } => GuidancePhase::BilinearTangent,
         }
     }
 }
@@ -186,12 +205,67 @@ impl Guidance {
                 time_s,
                 pitch_rad,
                 yaw_rad,
-            } => GuidanceMode::InertialProgram {
-                time_s: time_s.iter().map(|t| program_origin_s + t).collect(),
-                pitch_rad: pitch_rad.clone(),
-                yaw_rad: yaw_rad.clone(),
+                from_current_attitude,
+            } => {
+                let mut times: Vec<f64> = time_s.iter().map(|t| program_origin_s + t).collect();
+                let (mut pitch_rad, mut yaw_rad) = (pitch_rad.clone(), yaw_rad.clone());
+                if *from_current_attitude {
+                    let (pitch, yaw) = self.launch_pitch_yaw_rad(q_body_from_ecef, t_s);
+                    // The yaw taken within half a turn of the first node's, so that the
+                    // interpolation turns the short way.
+                    let next = yaw_rad.first().copied().unwrap_or(yaw);
+                    let yaw = next + (yaw - next + std::f64::consts::PI).rem_euclid(TAU)
+                        - std::f64::consts::PI;
+                    times.insert(0, t_s);
+                    pitch_rad.insert(0, pitch);
+                    yaw_rad.insert(0, yaw);
+                }
+                GuidanceMode::InertialProgram {
+                    time_s: times,
+                    pitch_rad,
+                    yaw_rad,
+                }
+            }
+            SteeringLaw::BilinearTangent {
+                a,
+                b_per_s,
+                c,
+                d_per_s,
+                yaw_rad,
+            } => GuidanceMode::BilinearTangent {
+                origin_s: t_s,
+                a: *a,
+                b_per_s: *b_per_s,
+                c: *c,
+                d_per_s: *d_per_s,
+                yaw_rad: *yaw_rad,
             },
         }
+    }
+
+    /// The attitude `q_body_from_ecef` at time `t_s` whose body x axis has elevation
+    /// `pitch_rad` and azimuth `yaw_rad` in the launch inertial frame, with zero roll: Euler
+    /// angles (yaw, pitch, roll 0) from the launch NED frame, which is fixed in ECI (defined
+    /// straight up too, as the vertical rise's).
+    fn launch_attitude(&self, pitch_rad: f64, yaw_rad: f64, t_s: f64) -> Quaternion {
+        let q_body_from_launch_ned = quat_from_euler321(&Euler321 {
+            yaw_rad,
+            pitch_rad,
+            roll_rad: 0.0,
+        });
+        q_body_from_launch_ned * self.q_launch_ned_from_eci * self.q_ecef_from_eci(t_s).inverse()
+    }
+
+    /// The elevation and azimuth of the body x axis of `q_body_from_ecef` at time `t_s` in
+    /// the launch inertial frame, rad: the angles of [`GuidanceMode::InertialProgram`].
+    pub fn launch_pitch_yaw_rad(&self, q_body_from_ecef: &Quaternion, t_s: f64) -> (f64, f64) {
+        let q_body_from_launch_ned =
+            q_body_from_ecef * self.q_ecef_from_eci(t_s) * self.q_launch_ned_from_eci.inverse();
+        // The body x axis in launch NED axes: the first row of C_body_from_ned.
+        let x_ned = dcm_from_quat(&q_body_from_launch_ned).row(0).transpose();
+        let pitch = (-x_ned.z).clamp(-1.0, 1.0).asin();
+        let yaw = x_ned.y.atan2(x_ned.x).rem_euclid(TAU);
+        (pitch, yaw)
     }
 
     fn q_ecef_from_eci(&self, t_s: f64) -> Quaternion {
@@ -253,17 +327,23 @@ impl Guidance {
                 time_s,
                 pitch_rad,
                 yaw_rad,
+            } => self.launch_attitude(
+                interpolate(time_s, pitch_rad, t_s),
+                interpolate(time_s, yaw_rad, t_s),
+                t_s,
+            ),
+            GuidanceMode::BilinearTangent {
+                origin_s,
+                a,
+                b_per_s,
+                c,
+                d_per_s,
+                yaw_rad,
             } => {
-                // Euler angles (yaw, pitch, zero roll) from the launch NED frame, which
-                // is fixed in ECI: defined straight up too, as the vertical rise's.
-                let q_body_from_launch_ned = quat_from_euler321(&Euler321 {
-                    yaw_rad: interpolate(time_s, yaw_rad, t_s),
-                    pitch_rad: interpolate(time_s, pitch_rad, t_s),
-                    roll_rad: 0.0,
-                });
-                q_body_from_launch_ned
-                    * self.q_launch_ned_from_eci
-                    * self.q_ecef_from_eci(t_s).inverse()
+                let tau = t_s - origin_s;
+                // atan2 keeps θ continuous where the denominator passes through zero.
+                let pitch = (a + b_per_s * tau).atan2(c + d_per_s * tau);
+                self.launch_attitude(pitch, *yaw_rad, t_s)
             }
             GuidanceMode::LocalHorizontal { pitch_offset_rad } => self.in_plane(
                 *pitch_offset_rad,

@@ -151,6 +151,23 @@ pub enum SteeringLaw {
         pitch_rad: Vec<f64>,
         /// Azimuth of the body x axis from the launch north toward east, rad.
         yaw_rad: Vec<f64>,
+        /// Whether the attitude commanded at the phase start is a first node before the
+        /// table's (a command continuous into the phase).
+        from_current_attitude: bool,
+    },
+    /// tan θ = (a + b τ) / (c + d τ), τ the time since the phase start, θ the elevation of
+    /// the body x axis in the launch inertial frame, at a fixed azimuth there.
+    BilinearTangent {
+        /// a (dimensionless).
+        a: f64,
+        /// b, 1/s.
+        b_per_s: f64,
+        /// c (dimensionless).
+        c: f64,
+        /// d, 1/s.
+        d_per_s: f64,
+        /// Azimuth of the body x axis from the launch north toward east, rad.
+        yaw_rad: f64,
     },
 }
 

@@ -567,7 +567,7 @@ impl Parameter {
             Self::Named(p) => p
                 .omitted_value()
                 .filter(|_| path.parent_table(doc).is_some()),
-            Self::Path(_) => None,
+            Self::Path(k) => k.omitted_value(doc),
         };
         match path.get(doc) {
             Some(v) => as_f64(v),
@@ -695,8 +695,26 @@ impl KeyPath {
         Ok(())
     }
 
-    /// Sets an existing numeric field to `value`.
+    /// The value the loader takes for this field when the file leaves it out, for the
+    /// optional fields whose value then comes from elsewhere in the document (their table
+    /// being there): `flight.steering_inclination_deg`, the inclination the steering aims
+    /// at, is the target's. So such a field can be freed, swept and tuned without first
+    /// being written into the file.
+    pub fn omitted_value(&self, doc: &Value) -> Option<f64> {
+        let from = match self.to_string().as_str() {
+            "flight.steering_inclination_deg" => "target.inclination_deg",
+            _ => return None,
+        };
+        self.parent_table(doc)?;
+        KeyPath::parse(from).ok()?.get(doc).and_then(as_f64)
+    }
+
+    /// Sets a numeric field to `value`: an existing one, or one the file leaves out at its
+    /// [`KeyPath::omitted_value`] (added to its table).
     pub fn set(&self, doc: &mut Value, value: f64) -> Result<(), ParamError> {
+        if self.get(doc).is_none() && self.omitted_value(doc).is_some() {
+            return self.insert(doc, value);
+        }
         let v = self.existing_mut(doc)?;
         if as_f64(v).is_none() {
             return Err(ParamError::new(&self.to_string(), "not a numeric field"));

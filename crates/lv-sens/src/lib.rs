@@ -19,7 +19,10 @@
 //!   [`retarget`]: a study's cases each flown open loop and then re-targeted
 //!   (`lvs sweep --retarget`);
 //! - [`optimize`]: a mission's optimization problem (objective, goals, limits, free fields)
-//!   solved by direct shooting with an interior point NLP solver (`lvs optimize`).
+//!   solved by direct shooting with an interior point NLP solver (`lvs optimize`)., and
+//!   [`reoptimize`]: a study's cases each flown open loop and then optimized again, the
+//!   change of the optimum per unit of the parameter its exchange ratio
+//!   (`lvs sweep --optimize`).
 
 #![warn(missing_docs)]
 
@@ -32,6 +35,8 @@ pub mod monte_carlo;
 pub mod optimize;
 pub mod problem;
 pub mod record;
+#[cfg(feature = "optimize")]
+pub mod reoptimize;
 pub mod retarget;
 pub mod table;
 pub mod targeting;

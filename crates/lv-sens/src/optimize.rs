@@ -190,11 +190,16 @@ pub fn evaluate(
     }
     let mission = d.build().map_err(|e| e.to_string())?;
     let flight = fly(&mission, FlightOptions { dof });
-    let point = read_point(problem, x, &flight);
+    let point = read_point(problem, x, &flight, &mission.earth_rotation);
     Ok((point, flight))
 }
 
-fn read_point(problem: &Optimization, x: &[f64], flight: &Flight) -> Point {
+fn read_point(
+    problem: &Optimization,
+    x: &[f64],
+    flight: &Flight,
+    earth: &lv_core::frames::EarthRotation,
+) -> Point {
     let insertion = InsertionRecord::from_flight(flight);
     let status = flight.status.name().to_string();
     let Some(ins) = flight.insertion.as_ref() else {
@@ -235,6 +240,9 @@ fn read_point(problem: &Optimization, x: &[f64], flight: &Flight) -> Point {
             PathQuantity::MaxQbarPa => flight.max_qbar.0,
             PathQuantity::MaxQalphaPaDeg => flight.max_qalpha_pa_rad.0.to_degrees(),
             PathQuantity::MaxAxialAccelG => flight.max_axial_accel_g.0,
+            PathQuantity::MaxAttitudeRateDegS => {
+                flight.max_attitude_rate_under_thrust(earth).0.to_degrees()
+            }
         })
         .collect();
     Point {
@@ -511,6 +519,12 @@ pub fn optimize(
         print_level: 0,
         // The goals are met to a hundredth of their tolerances.
         constr_viol_tol: 1e-2,
+        // A tiny primal step ends the solve only when the multipliers no longer move
+        // either: started at (or next to) a case's optimum, as `lvs sweep --optimize`
+        // starts each case, the primal step is tiny from the first iteration while the
+        // multipliers still converge, and Ipopt's default (1e-2) stopped there with the
+        // dual infeasibility at 1e-5 (tests/val_exchange_ratios.rs).
+        tiny_step_y_tol: 0.0,
         max_iter: problem.max_flights,
         ..SolverOptions::default()
     };

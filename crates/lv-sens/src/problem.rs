@@ -94,6 +94,9 @@ pub struct Targeted {
     pub insertion: InsertionRecord,
     /// Every flight, in order (the first is the mission as given).
     pub evaluations: Vec<Evaluation>,
+    /// Whether every goal is met (false for the best point of a run that failed,
+    /// [`NotTargeted::best_point`]).
+    pub met: bool,
 }
 
 /// A targeting run that did not.
@@ -227,6 +230,7 @@ impl TargetingProblem {
                     document,
                     insertion,
                     evaluations,
+                    met: true,
                 })
             }
             Err(error) => Err(NotTargeted {
@@ -234,6 +238,54 @@ impl TargetingProblem {
                 evaluations,
             }),
         }
+    }
+}
+
+impl NotTargeted {
+    /// The best point of a search that stopped short of its goals (within the bounds, the
+    /// budget or the steps it could take), as a [`Targeted`] marked not met: its values,
+    /// the mission with them, and its insertion. None when the search failed otherwise
+    /// (a flight without insertion, a bad setup).
+    pub fn best_point(
+        &self,
+        problem: &TargetingProblem,
+        doc: &MissionDocument,
+    ) -> Option<Targeted> {
+        let TargetingError::NotMet {
+            best,
+            evaluations,
+            iterations,
+            ..
+        } = self.error.as_ref()
+        else {
+            return None;
+        };
+        let insertion = self
+            .evaluations
+            .iter()
+            .rev()
+            .find(|e| e.x == *best)
+            .and_then(|e| e.insertion)?;
+        let document = problem.with_values(doc, best).ok()?;
+        // The goals' misses at the best point, as the search measured them.
+        let residuals = iterations
+            .iter()
+            .rev()
+            .find(|it| it.x == *best)
+            .map(|it| it.residuals.clone())
+            .unwrap_or_default();
+        Some(Targeted {
+            solution: Solution {
+                x: best.clone(),
+                residuals,
+                evaluations: *evaluations,
+                iterations: iterations.clone(),
+            },
+            document,
+            insertion,
+            evaluations: self.evaluations.clone(),
+            met: false,
+        })
     }
 }
 
@@ -258,8 +310,14 @@ impl Targeted {
         let mut lines = vec![
             format!("{NOTE_WORD} the free values below were found by `{how}`"),
             format!(
-                "{NOTE_WORD} ({} flights, {}); from the start values:",
-                flights, problem.dof
+                "{NOTE_WORD} ({} flights, {}){}; from the start values:",
+                flights,
+                problem.dof,
+                if self.met {
+                    ""
+                } else {
+                    ", NOT MET: the best point found, missing a goal"
+                }
             ),
         ];
         for ((f, s), x) in problem.free.iter().zip(start).zip(&self.solution.x) {

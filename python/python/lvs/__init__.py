@@ -50,6 +50,8 @@ __all__ = [
     "geodetic_to_ecef",
     "gravity",
     "monte_carlo",
+    "optimize",
+    "Optimized",
     "sweep",
 ]
 
@@ -339,6 +341,61 @@ def evaluate(
         raise _bad_input("changes", f"must be 2-D (n x {len(names)}), got shape {x.shape}")
     values, status = _lvs.evaluate(mission._core, list(names), x, dof, _threads(threads))
     return (values, status) if return_status else values
+
+
+class Optimized(NamedTuple):
+    """What :func:`optimize` gave: the tuned mission and the report."""
+
+    mission: Mission
+    """The mission with the reported point's free values (the best point found when the
+    goals or limits are not met: see ``report["met"]``)."""
+    report: dict[str, Any]
+    """As ``lvs optimize`` prints it: ``outcome``, ``solver_status``, ``met``,
+    ``converged``, ``objective`` (the quantity's name and unit), ``optimum``, ``start``,
+    ``flights``, ``iterations``, ``wall_time_s``, the scaled KKT measures
+    (``kkt_dual_infeasibility``, ``kkt_primal_infeasibility``, ``kkt_complementarity``),
+    ``goals`` (quantity, value, tolerance, miss, sensitivity: the change of the optimum per
+    unit of the goal's value), ``limits`` (quantity, max, value) and ``free`` (path, start,
+    optimum, in each field's unit)."""
+
+
+def optimize(
+    mission: Mission,
+    *,
+    dof: int = 3,
+    max_flights: int | None = None,
+    check: bool = False,
+) -> Optimized:
+    """Optimizes ``mission`` under its ``[optimization]`` section, as ``lvs optimize``
+    does (direct shooting, one flight per evaluation, an interior point NLP solver), in
+    Rust with the GIL released.
+
+    With ``check``, an optimization that does not converge to a point meeting every goal
+    and limit raises :class:`LvsError` naming what is not met; otherwise the report says
+    so (``report["met"]``, ``report["converged"]``). A mission without the section raises
+    :class:`MissionError` at ``optimization``::
+
+        tuned, report = lvs.optimize(lvs.Mission.load("missions/benchmarks/delta3_gto.toml"))
+        report["optimum"]  # final_mass_kg
+    """
+    core, text = _lvs.optimize(mission._core, dof, max_flights)
+    report = json.loads(text)
+    if check and not (report["met"] and report["converged"]):
+        missed = [
+            g["quantity"]
+            for g in report["goals"]
+            if g["miss"] is None or abs(g["miss"]) > g["tolerance"]
+        ]
+        missed += [
+            limit["quantity"]
+            for limit in report["limits"]
+            if limit["value"] is None or limit["value"] > limit["max"]
+        ]
+        raise LvsError(
+            f"optimization ended {report['outcome']} ({report['solver_status']})"
+            + (f"; not met: {', '.join(missed)}" if missed else "; not converged")
+        )
+    return Optimized(Mission(core), report)
 
 
 class Atmosphere(NamedTuple):

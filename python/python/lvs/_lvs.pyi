@@ -15,6 +15,7 @@ __all__ = [
     "sweep_csv",
     "monte_carlo_csv",
     "evaluate",
+    "optimize",
     "atmosphere",
     "geodetic_to_ecef",
     "ecef_to_geodetic",
@@ -96,6 +97,11 @@ def evaluate(
     dof: int = 6,
     threads: int = 0,
 ) -> tuple[npt.NDArray[np.float64], list[str]]: ...
+def optimize(
+    mission: Mission,
+    dof: int = 3,
+    max_flights: int | None = None,
+) -> tuple[Mission, str]: ...
 def atmosphere(
     alt_m: npt.NDArray[np.float64],
 ) -> tuple[

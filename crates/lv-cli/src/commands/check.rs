@@ -458,6 +458,7 @@ fn steering_phases(m: &Mission) -> String {
                 (SteeringLaw::InertialProgram { .. }, _) => {
                     "inertial_program (times from the phase start)"
                 }
+                (SteeringLaw::BilinearTangent { .. }, _) => "bilinear_tangent",
             };
             format!("phase {} {}: {law}", i + 1, p.start)
         })

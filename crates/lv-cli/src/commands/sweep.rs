@@ -5,10 +5,15 @@ use super::target::print_problem;
 use crate::output::StudyTable;
 use crate::BadInput;
 use anyhow::Result;
+use lv_core::dynamics::Dof;
+use lv_core::mission::MissionDocument;
+use lv_core::model::{short_number, Optimization};
 use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases};
+use lv_sens::optimize::{optimize, problem_of, Optimized, Outcome};
 use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{sweep_columns, sweep_row};
+use lv_sens::reoptimize::{fitted_ratio, reoptimize_columns, reoptimize_row, Reoptimize};
 use lv_sens::retarget::{retarget_columns, retarget_row, Retarget};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -40,6 +45,16 @@ pub struct SweepArgs {
     /// `--retarget`, with its `--free` / `--goal`.
     #[command(flatten)]
     pub retarget: RetargetFlags,
+    /// Optimize each case again under the mission's [optimization] after flying it as
+    /// given, from the nominal optimum with the case's change: the CSV gets the optimum,
+    /// its change from the nominal optimum and the exchange ratio (that change per unit of
+    /// the parameter), and the summary each parameter's fitted exchange ratio.
+    #[arg(long, conflicts_with = "retarget")]
+    pub optimize: bool,
+    /// With --optimize: most flights of each optimization (default: [optimization]
+    /// max_flights).
+    #[arg(long, requires = "optimize")]
+    pub max_flights: Option<usize>,
     /// The flags every study takes.
     #[command(flatten)]
     pub study: StudyFlags,
@@ -107,7 +122,31 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let n_bodies = bodies.len();
     let columns: Vec<String> = sweep_columns(&bodies);
     let mut out = io::stdout().lock();
-    let outcome = match a.retarget.problem(&doc, options.dof)? {
+    let retarget = a.retarget.problem(&doc, options.dof)?;
+    let outcome = match retarget {
+        None if a.optimize => {
+            let problem = problem_of(&doc, a.max_flights)?;
+            let nominal = optimize_nominal(&mut out, &doc, &problem, options.dof)?;
+            let study = a.study.study(
+                &nominal.document,
+                options,
+                "sweep.csv",
+                &reoptimize_columns(columns, &problem),
+                format!("sweep {cases:?} optimize {problem:?}"),
+                &bodies,
+            );
+            let runner = Reoptimize {
+                problem: &problem,
+                nominal: &nominal,
+                dof: options.dof,
+                impacts: &bodies,
+            };
+            let outcome = study.execute_with(&cases, &runner, |r, nominal| {
+                reoptimize_row(r, nominal, n_bodies)
+            })?;
+            print_reoptimized(&mut out, &problem, &nominal, &outcome.path)?;
+            outcome
+        }
         None => a
             .study
             .study(
@@ -234,6 +273,130 @@ fn print_retargeted(out: &mut dyn Write, p: &TargetingProblem, path: &Path) -> R
         "\n{met} of {} cases re-targeted within every goal's tolerance",
         rt_status.len()
     )?;
+    Ok(())
+}
+
+/// Optimizes the nominal: the reference of every case's optimum. Exit 1 when it does not
+/// converge to a point that meets every goal and limit (there is then no reference).
+fn optimize_nominal(
+    out: &mut dyn Write,
+    doc: &MissionDocument,
+    problem: &Optimization,
+    dof: Dof,
+) -> Result<Optimized> {
+    writeln!(
+        out,
+        "each case optimized again after its open-loop flight (objective {}; {} free fields, {} goals, {} limits, at most {} flights each); the nominal first:",
+        problem.objective.quantity(),
+        problem.free.len(),
+        problem.goals.len(),
+        problem.limits.len(),
+        problem.max_flights
+    )?;
+    out.flush()?;
+    let nominal = optimize(doc, problem, dof).map_err(|e| BadInput(e.to_string()))?;
+    let converged = matches!(nominal.outcome, Outcome::Optimal | Outcome::Acceptable);
+    writeln!(
+        out,
+        "  nominal optimum {} = {} ({}; {} flights, {} iterations, {:.1} s; KKT dual infeasibility {:.2e})\n",
+        problem.objective.quantity(),
+        nominal.point.objective.map_or("none".into(), short_number),
+        nominal.outcome.name(),
+        nominal.flights,
+        nominal.iterations,
+        nominal.wall_time_s,
+        nominal.kkt_dual_infeasibility
+    )?;
+    out.flush()?;
+    if !(converged && nominal.point.meets(problem)) {
+        return Err(crate::error::GoalNotMet(format!(
+            "the nominal optimization ended {} ({}) without an optimum that meets every goal and limit: no reference for the cases (try `lvs optimize` on it)",
+            nominal.outcome.name(),
+            nominal.solver_status
+        ))
+        .into());
+    }
+    Ok(nominal)
+}
+
+/// Per case the re-optimization's outcome and optimum; per parameter its exchange ratio,
+/// the slope fitted through its cases' optima and the nominal's.
+fn print_reoptimized(
+    out: &mut dyn Write,
+    p: &Optimization,
+    nominal: &Optimized,
+    path: &Path,
+) -> Result<()> {
+    let t = StudyTable::read(path)?;
+    let quantity = p.objective.quantity();
+    let (param, status) = (t.texts("param")?, t.texts("optimize_status")?);
+    let [delta, flights, optimum, d_optimum, ratio] = [
+        "delta".to_string(),
+        "optimize_flights".to_string(),
+        format!("optimum_{quantity}"),
+        format!("d_optimum_{quantity}"),
+        "exchange_ratio".to_string(),
+    ]
+    .map(|name| t.numbers(&name));
+    let (delta, flights, optimum, d_optimum, ratio) =
+        (delta?, flights?, optimum?, d_optimum?, ratio?);
+    let cell =
+        |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
+    writeln!(
+        out,
+        "{:<36} {:>8} {:>17} {:>8} {:>16} {:>12} {:>14}",
+        "parameter", "delta", "status", "flights", quantity, "d_optimum", "ratio"
+    )?;
+    for k in 0..param.len() {
+        writeln!(
+            out,
+            "{:<36} {:>8} {:>17} {:>8} {:>16} {:>12} {:>14}",
+            param[k],
+            short(delta[k].unwrap_or(0.0)),
+            status[k],
+            cell(flights[k], 0),
+            cell(optimum[k], 4),
+            cell(d_optimum[k], 4),
+            cell(ratio[k], 5),
+        )?;
+    }
+    let reference = nominal.point.objective.unwrap_or(f64::NAN);
+    let mut names: Vec<&str> = Vec::new();
+    for name in param.iter().skip(1) {
+        if !names.contains(name) {
+            names.push(name);
+        }
+    }
+    writeln!(
+        out,
+        "\nexchange ratios: change of the optimum {quantity} per unit of each parameter, the slope through its optima and the nominal's"
+    )?;
+    for name in names {
+        let mut points = vec![(0.0, reference)];
+        let mut missing = 0;
+        for k in (1..param.len()).filter(|&k| param[k] == name) {
+            match (delta[k], optimum[k]) {
+                (Some(d), Some(v)) => points.push((d, v)),
+                _ => missing += 1,
+            }
+        }
+        let unit = lv_core::params::Parameter::parse(name)
+            .map(|p| p.unit())
+            .unwrap_or_default();
+        writeln!(
+            out,
+            "  {:<36} {:>14} per {}{}",
+            name,
+            fitted_ratio(&points).map_or("-".to_string(), |r| format!("{r:.5}")),
+            unit,
+            if missing > 0 {
+                format!(" ({missing} cases without an optimum left out)")
+            } else {
+                String::new()
+            }
+        )?;
+    }
+    writeln!(out)?;
     Ok(())
 }
 

@@ -6,7 +6,7 @@ use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
 use lv_core::model::GoalRequest;
-use lv_sens::problem::{insertion_values, NotTargeted, Overrides, TargetingProblem};
+use lv_sens::problem::{insertion_values, Overrides, Targeted, TargetingProblem};
 use lv_sens::targeting::{Iteration, TargetingError};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -26,9 +26,13 @@ pub struct TargetArgs {
     /// default: [target]; tolerance default: 50 m, 0.5 m/s, 0.005 deg, 0.0005, 100 m).
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     pub goal: Option<Vec<String>>,
-    /// Write the tuned mission here (comments kept, tuned values marked).
+    /// Write the tuned mission here (comments kept, tuned values marked); when the goals
+    /// are not met, the best point found, marked NOT MET.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Most flights, finite differences included (default: [targeting] max_flights).
+    #[arg(long)]
+    pub max_flights: Option<usize>,
     /// Degrees of freedom of the flights: 6 or 3.
     #[arg(long, default_value = "6", value_parser = super::parse_dof)]
     pub dof: Dof,
@@ -89,71 +93,116 @@ pub fn run(a: &TargetArgs) -> Result<()> {
         free: a.free.as_deref().map(parse_free),
         goals: a.goal.as_deref().map(parse_goals).transpose()?,
     };
-    let problem = TargetingProblem::from_document(&doc, &overrides, dof)?;
+    let mut problem = TargetingProblem::from_document(&doc, &overrides, dof)?;
+    if let Some(n) = a.max_flights {
+        // One Jacobian (a flight per free parameter) after the start, and one step.
+        let least = problem.free.len() + 2;
+        if n < least {
+            return Err(BadInput(format!(
+                "--max-flights {n}: too few for one step with {} free parameters (at least {least})",
+                problem.free.len()
+            ))
+            .into());
+        }
+        problem.max_flights = n;
+    }
     let out = &mut io::stdout().lock();
     print_problem(out, &problem)?;
     match problem.solve(&doc) {
-        Ok(mut t) => {
+        Ok(t) => {
             print_iterations(out, &problem, &t.solution.iterations)?;
             writeln!(
                 out,
                 "\ngoals met in {} flights ({})",
                 t.solution.evaluations, dof
             )?;
-            let start = &t.solution.iterations[0].x;
-            for ((f, s), x) in problem.free.iter().zip(start).zip(&t.solution.x) {
-                writeln!(
-                    out,
-                    "  {:<44} {s:>14.6} -> {x:>14.6}  ({:+.6})",
-                    f.path.to_string(),
-                    x - s
-                )?;
-            }
-            {
-                let values = insertion_values(&t.insertion);
-                for g in &problem.goals {
-                    writeln!(
-                        out,
-                        "  {:<22} {:>16.6}  goal {}",
-                        g.quantity.name(),
-                        values(g.quantity),
-                        g.wanted()
-                    )?;
-                }
-            }
-            match &a.out {
-                Some(path) => {
-                    let tables = relocate(&mut t, path)?;
-                    let text = t.tuned_text(&problem, &command_line(a))?;
-                    write_atomically(path, |w| w.write_all(text.as_bytes()))?;
-                    for table in tables {
-                        writeln!(
-                            out,
-                            "\nwrote {} (a table the mission names)",
-                            table.display()
-                        )?;
-                    }
-                    writeln!(out, "\nwrote {}", path.display())?;
-                }
-                None => writeln!(out, "\n(give --out TUNED.toml to write the tuned mission)")?,
-            }
+            print_point(out, &problem, &t)?;
+            write_tuned(out, a, &problem, t)?;
             Ok(())
         }
-        Err(NotTargeted { error, .. }) => {
-            if let TargetingError::NotMet { iterations, .. } = error.as_ref() {
+        Err(failed) => {
+            if let TargetingError::NotMet { iterations, .. } = failed.error.as_ref() {
                 print_iterations(out, &problem, iterations)?;
             }
+            if let Some(best) = failed.best_point(&problem, &doc) {
+                writeln!(
+                    out,
+                    "\nNOT MET after {} flights ({}); the best point found:",
+                    best.solution.evaluations, dof
+                )?;
+                print_point(out, &problem, &best)?;
+                write_tuned(out, a, &problem, best)?;
+            }
             out.flush()?;
-            Err(anyhow::Error::new(*error)
+            Err(anyhow::Error::new(*failed.error)
                 .context(crate::error::GoalNotMet("targeting failed".into())))
         }
     }
 }
 
+/// Each free parameter from its start to the point, and each goal's value there.
+fn print_point(out: &mut dyn Write, problem: &TargetingProblem, t: &Targeted) -> Result<()> {
+    let start = &t.solution.iterations[0].x;
+    for ((f, s), x) in problem.free.iter().zip(start).zip(&t.solution.x) {
+        writeln!(
+            out,
+            "  {:<44} {s:>14.6} -> {x:>14.6}  ({:+.6})",
+            f.path.to_string(),
+            x - s
+        )?;
+    }
+    let values = insertion_values(&t.insertion);
+    for g in &problem.goals {
+        writeln!(
+            out,
+            "  {:<22} {:>16.6}  goal {}",
+            g.quantity.name(),
+            values(g.quantity),
+            g.wanted()
+        )?;
+    }
+    Ok(())
+}
+
+/// With `--out`, the mission at the point `t` (marked NOT MET when it is a failed run's
+/// best point), and the tables it names written beside it.
+fn write_tuned(
+    out: &mut dyn Write,
+    a: &TargetArgs,
+    problem: &TargetingProblem,
+    mut t: Targeted,
+) -> Result<()> {
+    let Some(path) = &a.out else {
+        writeln!(out, "\n(give --out TUNED.toml to write the tuned mission)")?;
+        return Ok(());
+    };
+    let tables = relocate(&mut t, path)?;
+    let text = t.tuned_text(problem, &command_line(a))?;
+    write_atomically(path, |w| w.write_all(text.as_bytes()))?;
+    for table in tables {
+        writeln!(
+            out,
+            "\nwrote {} (a table the mission names)",
+            table.display()
+        )?;
+    }
+    writeln!(
+        out,
+        "\nwrote {}{}",
+        path.display(),
+        if t.met {
+            ""
+        } else {
+            " (NOT MET: the best point found)"
+        }
+    )?;
+    Ok(())
+}
+
 /// Makes the tuned document fly from where `path` puts it: its table paths relative to
 /// that folder, and the tables that exist only inside lvs (the embedded mission's) written
 /// beside it; returns those written. A table already there with other content is bad input.
-fn relocate(t: &mut lv_sens::problem::Targeted, path: &Path) -> Result<Vec<PathBuf>> {
+fn relocate(t: &mut Targeted, path: &Path) -> Result<Vec<PathBuf>> {
     use lv_sens::mission_file::{prepare, WriteMissionError};
     let (moved, written) = prepare(&t.document, path).map_err(|e| match e {
         WriteMissionError::Mission(m) => anyhow::Error::new(m),
@@ -178,6 +227,9 @@ fn command_line(a: &TargetArgs) -> String {
     }
     if let Some(g) = &a.goal {
         s += &format!(" --goal {}", g.join(","));
+    }
+    if let Some(n) = a.max_flights {
+        s += &format!(" --max-flights {n}");
     }
     if a.dof == Dof::Three {
         s += " --dof 3";

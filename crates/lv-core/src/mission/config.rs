@@ -866,6 +866,10 @@ pub enum StageEventConfig {
     Separation,
 }
 
+fn one() -> f64 {
+    1.0
+}
+
 /// An attitude law, selected by `type` (struct variants, as [`GravityConfig`], so that
 /// unknown keys are rejected).
 #[derive(Debug, Clone, Deserialize)]
@@ -897,6 +901,32 @@ pub enum SteeringLawConfig {
         pitch_deg: Vec<f64>,
         /// Azimuth of the body x axis from the launch north toward east, deg.
         yaw_deg: Vec<f64>,
+        /// Start from the attitude commanded when the phase begins: that attitude is the
+        /// program's first node, at the phase start, before the table's (whose times must
+        /// then all be later). So the command is continuous into the phase whatever the
+        /// law before it did (default false).
+        #[serde(default)]
+        from_current_attitude: bool,
+    },
+    /// The bilinear-tangent law, tan θ = (a + b τ) / (c + d τ), τ the time since the phase
+    /// start: θ the elevation of the body x axis above the launch horizontal plane (the
+    /// launch inertial frame, as [`SteeringLawConfig::InertialProgram`]'s), at a fixed
+    /// azimuth in that frame. The linear-tangent law (optimal in vacuum over a flat Earth)
+    /// is c = 1, d = 0. Smooth in time and in its coefficients, so `lvs optimize` can free
+    /// them.
+    BilinearTangent {
+        /// a (dimensionless).
+        a: f64,
+        /// b, 1/s.
+        b_per_s: f64,
+        /// c (dimensionless; 1 when omitted).
+        #[serde(default = "one")]
+        c: f64,
+        /// d, 1/s (0 when omitted: the linear-tangent law).
+        #[serde(default)]
+        d_per_s: f64,
+        /// Azimuth of the body x axis from the launch north toward east, deg.
+        yaw_deg: f64,
     },
 }
 
@@ -1102,6 +1132,8 @@ pub struct LimitsConfig {
     pub max_qalpha_pa_deg: Option<f64>,
     /// Axial acceleration, g0.
     pub max_axial_accel_g: Option<f64>,
+    /// Rate of the attitude in inertial space while thrust acts, deg/s.
+    pub max_attitude_rate_deg_s: Option<f64>,
 }
 
 /// One goal of `[targeting.goals]`, in the quantity's unit.

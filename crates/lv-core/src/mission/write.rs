@@ -39,7 +39,17 @@ pub(super) fn updated_text(
     }
     for (path, comment) in comments {
         if let Some(slot) = line_end_value(&mut doc, path)? {
-            slot.decor_mut().set_suffix(format!("  # {comment}"));
+            let old = slot
+                .decor()
+                .suffix()
+                .and_then(|s| s.as_str())
+                .map(source_comment)
+                .unwrap_or_default();
+            slot.decor_mut().set_suffix(if old.is_empty() {
+                format!("  # {comment}")
+            } else {
+                format!("  # {comment}; {old}")
+            });
         }
     }
     if let Some((table, lines)) = note {
@@ -72,6 +82,27 @@ pub(super) fn updated_text(
         }
     }
     Ok(doc.to_string())
+}
+
+/// The source's own comment in a value's line-end `suffix` (`   # Table 2`), without the
+/// note a tool wrote before it (`lvs target (from 98.3); `), so that tuning a value again
+/// keeps the comment that says where it came from and replaces only the note.
+fn source_comment(suffix: &str) -> String {
+    let Some(body) = suffix.trim().strip_prefix('#') else {
+        return String::new();
+    };
+    let body = body.trim();
+    let tool_note = ["lvs target (from ", "lvs optimize (from "]
+        .iter()
+        .any(|p| body.starts_with(p));
+    if !tool_note {
+        return body.to_string();
+    }
+    // The note ends at its closing parenthesis; a source comment may follow after "; ".
+    match body.find(')') {
+        Some(k) => body[k + 1..].trim_start_matches(';').trim().to_string(),
+        None => String::new(),
+    }
 }
 
 /// One change to write: a scalar replaced in place (its comments kept), or a key added or
@@ -247,7 +278,11 @@ mod tests {
         let lines = ["lvs target: tuned".to_string()];
         let comments = [(az, "tuned".to_string()), (inline, "not here".to_string())];
         let out = updated_text(TEXT, &base(), &v, &comments, Some((&flight, &lines))).unwrap();
-        assert!(out.contains("azimuth_deg = 190.0  # tuned\n"), "{out}");
+        // The source's own comment stays after the tool's note.
+        assert!(
+            out.contains("azimuth_deg = 190.0  # tuned; old comment\n"),
+            "{out}"
+        );
         assert!(!out.contains("not here"));
         assert!(
             out.contains("\n# lvs target: tuned\n[flight]\n# azimuth\n"),
@@ -263,6 +298,17 @@ mod tests {
         )
         .unwrap();
         assert_eq!(again.matches("lvs target").count(), 1, "{again}");
+    }
+
+    #[test]
+    fn a_tools_note_is_replaced_and_the_source_comment_kept() {
+        assert_eq!(source_comment("   # Table 2"), "Table 2");
+        assert_eq!(source_comment("  # lvs target (from 98.3)"), "");
+        assert_eq!(
+            source_comment("  # lvs optimize (from 302); paper Sec. 3"),
+            "paper Sec. 3"
+        );
+        assert_eq!(source_comment(""), "");
     }
 
     #[test]

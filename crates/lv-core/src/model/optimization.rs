@@ -68,11 +68,19 @@ pub enum PathQuantity {
     MaxQalphaPaDeg,
     /// Largest axial (thrust less drag along the body) acceleration, g0.
     MaxAxialAccelG,
+    /// Largest rate of the attitude in inertial space under thrust, deg/s
+    /// ([`crate::flight::Flight::max_attitude_rate_under_thrust`]).
+    MaxAttitudeRateDegS,
 }
 
 impl PathQuantity {
     /// Every quantity.
-    pub const ALL: [Self; 3] = [Self::MaxQbarPa, Self::MaxQalphaPaDeg, Self::MaxAxialAccelG];
+    pub const ALL: [Self; 4] = [
+        Self::MaxQbarPa,
+        Self::MaxQalphaPaDeg,
+        Self::MaxAxialAccelG,
+        Self::MaxAttitudeRateDegS,
+    ];
 
     /// The key under `[optimization.limits]`.
     pub fn name(self) -> &'static str {
@@ -80,6 +88,7 @@ impl PathQuantity {
             Self::MaxQbarPa => "max_qbar_pa",
             Self::MaxQalphaPaDeg => "max_qalpha_pa_deg",
             Self::MaxAxialAccelG => "max_axial_accel_g",
+            Self::MaxAttitudeRateDegS => "max_attitude_rate_deg_s",
         }
     }
 

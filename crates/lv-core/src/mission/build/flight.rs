@@ -329,14 +329,60 @@ pub(super) fn build_flight(
                 time_s,
                 pitch_deg,
                 yaw_deg,
+                from_current_attitude,
             } => {
                 let columns = [("pitch_deg", pitch_deg, 90.0), ("yaw_deg", yaw_deg, 360.0)];
                 let angles = node_angles_rad(ck, &key, time_s, &columns)?;
                 let [pitch_rad, yaw_rad] = <[Vec<f64>; 2]>::try_from(angles).expect("two columns");
+                // The phase start is the first node: the table's must come after it (times
+                // on the clock after start_s, times since an event's start after 0).
+                let phase_start_s = start.clock_time_s().unwrap_or(0.0);
+                if *from_current_attitude && time_s.first().is_some_and(|t| *t <= phase_start_s) {
+                    return Err(ck.err(
+                        &format!("{key}.law.time_s"),
+                        format!(
+                            "with from_current_attitude the phase start ({phase_start_s} s) is the first node: every time must be later, got {}",
+                            time_s[0]
+                        ),
+                    ));
+                }
                 SteeringLaw::InertialProgram {
                     time_s: time_s.clone(),
                     pitch_rad,
                     yaw_rad,
+                    from_current_attitude: *from_current_attitude,
+                }
+            }
+            SteeringLawConfig::BilinearTangent {
+                a,
+                b_per_s,
+                c,
+                d_per_s,
+                yaw_deg,
+            } => {
+                let law_key = format!("{key}.law");
+                for (name, v) in [
+                    ("a", a),
+                    ("b_per_s", b_per_s),
+                    ("c", c),
+                    ("d_per_s", d_per_s),
+                ] {
+                    ck.finite(&format!("{law_key}.{name}"), *v)?;
+                }
+                if *a == 0.0 && *c == 0.0 {
+                    return Err(ck.err(
+                        &law_key,
+                        "a and c are both 0: no attitude at the phase start",
+                    ));
+                }
+                SteeringLaw::BilinearTangent {
+                    a: *a,
+                    b_per_s: *b_per_s,
+                    c: *c,
+                    d_per_s: *d_per_s,
+                    yaw_rad: ck
+                        .range(&format!("{law_key}.yaw_deg"), *yaw_deg, -360.0, 360.0)?
+                        .to_radians(),
                 }
             }
         };

@@ -65,6 +65,14 @@ impl Checker<'_> {
         }
     }
 
+    pub(super) fn finite(&self, key: &str, v: f64) -> Result<f64, MissionError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be a finite number, got {v}")))
+        }
+    }
+
     pub(super) fn non_negative(&self, key: &str, v: f64) -> Result<f64, MissionError> {
         if v.is_finite() && v >= 0.0 {
             Ok(v)

@@ -110,6 +110,10 @@ pub(super) fn build_optimization(
         (PathQuantity::MaxQbarPa, o.limits.max_qbar_pa),
         (PathQuantity::MaxQalphaPaDeg, o.limits.max_qalpha_pa_deg),
         (PathQuantity::MaxAxialAccelG, o.limits.max_axial_accel_g),
+        (
+            PathQuantity::MaxAttitudeRateDegS,
+            o.limits.max_attitude_rate_deg_s,
+        ),
     ] {
         if let Some(max) = max {
             let key = format!("optimization.limits.{}", quantity.name());
