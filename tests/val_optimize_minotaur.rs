@@ -15,7 +15,7 @@
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::mission::MissionDocument;
-use lv_core::model::{GoalQuantity, PathQuantity};
+use lv_core::model::GoalQuantity;
 use lv_sens::optimize::{optimize, problem_of, Outcome};
 use std::path::Path;
 
@@ -70,15 +70,7 @@ fn val_minotaur_maximum_payload_beats_the_reference_and_the_tuned_mission_flies_
         .iter()
         .any(|g| g.quantity == GoalQuantity::RadialAltM && (g.value - 741_300.0).abs() < 1e-6));
     for (l, v) in problem.limits.iter().zip(&r.point.limit_values) {
-        let flown = match l.quantity {
-            PathQuantity::MaxQbarPa => f.max_qbar.0,
-            PathQuantity::MaxQalphaPaDeg => f.max_qalpha_pa_rad.0.to_degrees(),
-            PathQuantity::MaxAxialAccelG => f.max_axial_accel_g.0,
-            PathQuantity::MaxAttitudeRateDegS => f
-                .max_attitude_rate_under_thrust(&tuned.earth_rotation)
-                .0
-                .to_degrees(),
-        };
+        let flown = f.largest(l.quantity, &tuned.earth_rotation);
         assert_eq!(
             flown,
             *v,

@@ -3,7 +3,7 @@
 
 use crate::errors::{from_mission, lvs_error};
 use crate::mission::{parse_dof, Mission};
-use lv_sens::optimize::{optimize as solve, problem_of, Outcome};
+use lv_sens::optimize::{optimize as solve, problem_of};
 use pyo3::prelude::*;
 use serde::Serialize;
 
@@ -80,7 +80,7 @@ pub fn optimize(
         solver_status: r.solver_status.clone(),
         solver_fallback: r.solver_fallback.clone(),
         met: r.point.meets(&problem),
-        converged: matches!(r.outcome, Outcome::Optimal | Outcome::Acceptable),
+        converged: r.outcome.converged(),
         objective: problem.objective.quantity(),
         optimum: r.point.objective,
         start: r.start.objective,

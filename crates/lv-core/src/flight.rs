@@ -350,6 +350,19 @@ pub struct Flight {
 }
 
 impl Flight {
+    /// The flight's largest value of `quantity`, in its unit (an optimization's limit).
+    pub fn largest(&self, quantity: crate::model::PathQuantity, earth: &EarthRotation) -> f64 {
+        use crate::model::PathQuantity;
+        match quantity {
+            PathQuantity::MaxQbarPa => self.max_qbar.0,
+            PathQuantity::MaxQalphaPaDeg => self.max_qalpha_pa_rad.0.to_degrees(),
+            PathQuantity::MaxAxialAccelG => self.max_axial_accel_g.0,
+            PathQuantity::MaxAttitudeRateDegS => {
+                self.max_attitude_rate_under_thrust(earth).0.to_degrees()
+            }
+        }
+    }
+
     /// The largest rate of the attitude flown (the command, in 3DOF) in inertial space while
     /// thrust acts, rad/s, and when (the later row's time), s: the rotation angle between
     /// consecutive rows that both have thrust, over their time step. Rows at one time (a

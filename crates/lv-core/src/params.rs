@@ -280,16 +280,6 @@ impl NamedParam {
         }
     }
 
-    /// The value the mission file's loader takes for the field when the file leaves it out
-    /// (its table being there): the wind's scale 1, rotation 0° and turbulence seed 1.
-    pub fn omitted_value(self) -> Option<f64> {
-        match self {
-            Self::WindScale | Self::TurbulenceSeed => Some(1.0),
-            Self::WindAzimuth => Some(0.0),
-            _ => None,
-        }
-    }
-
     /// Points of the default range: 24 for the wind azimuth (every 15°), else 21.
     pub fn default_steps(self) -> usize {
         match self {
@@ -558,20 +548,13 @@ impl Parameter {
         }
     }
 
-    /// Nominal value of the underlying field in `doc` (for a named parameter whose field
-    /// the file may leave out, its [`NamedParam::omitted_value`] when the field's table is
-    /// there).
+    /// Nominal value of the underlying field in `doc` (for a field the file may leave out,
+    /// its [`KeyPath::omitted_value`]).
     pub fn nominal(&self, doc: &Value) -> Result<f64, ParamError> {
         let path = self.key_path(doc)?;
-        let omitted = match self {
-            Self::Named(p) => p
-                .omitted_value()
-                .filter(|_| path.parent_table(doc).is_some()),
-            Self::Path(k) => k.omitted_value(doc),
-        };
         match path.get(doc) {
             Some(v) => as_f64(v),
-            None => omitted,
+            None => path.omitted_value(doc),
         }
         .ok_or_else(|| ParamError::new(&path.to_string(), "no numeric value at this key path"))
     }
@@ -584,12 +567,8 @@ impl Parameter {
             Self::Named(p) => p.changed_value(&path, nominal, delta),
             Self::Path(_) => nominal + delta,
         };
-        if path.get(doc).is_none() {
-            // A field left out at its omitted value (checked by `nominal`).
-            path.insert(doc, value)?;
-        } else {
-            path.set(doc, value)?;
-        }
+        // A field left out at its omitted value is added (`KeyPath::set`).
+        path.set(doc, value)?;
         Ok(value)
     }
 }
@@ -695,18 +674,22 @@ impl KeyPath {
         Ok(())
     }
 
-    /// The value the loader takes for this field when the file leaves it out, for the
-    /// optional fields whose value then comes from elsewhere in the document (their table
-    /// being there): `flight.steering_inclination_deg`, the inclination the steering aims
-    /// at, is the target's. So such a field can be freed, swept and tuned without first
-    /// being written into the file.
+    /// The value the loader takes for this field when the file leaves it out (its table
+    /// being there), for the optional fields a study or a search may change: the wind's
+    /// scale 1, rotation 0° and turbulence seed 1, and `flight.steering_inclination_deg`,
+    /// the inclination the steering aims at, the target's. So such a field can be freed,
+    /// swept and tuned without first being written into the file.
     pub fn omitted_value(&self, doc: &Value) -> Option<f64> {
-        let from = match self.to_string().as_str() {
-            "flight.steering_inclination_deg" => "target.inclination_deg",
-            _ => return None,
-        };
         self.parent_table(doc)?;
-        KeyPath::parse(from).ok()?.get(doc).and_then(as_f64)
+        match self.to_string().as_str() {
+            "environment.wind.scale" | "environment.wind.turbulence.seed" => Some(1.0),
+            "environment.wind.rotation_deg" => Some(0.0),
+            "flight.steering_inclination_deg" => KeyPath::parse("target.inclination_deg")
+                .ok()?
+                .get(doc)
+                .and_then(as_f64),
+            _ => None,
+        }
     }
 
     /// Sets a numeric field to `value`: an existing one, or one the file leaves out at its

@@ -20,7 +20,7 @@ use crate::record::InsertionRecord;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::MissionDocument;
-use lv_core::model::{Objective, Optimization, PathQuantity};
+use lv_core::model::{Objective, Optimization};
 use rayon::prelude::*;
 use ripopt::{NlpProblem, SolveStatus, SolverOptions};
 use std::cell::RefCell;
@@ -91,6 +91,11 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// Whether the solver converged (optimal, or to its acceptable level).
+    pub fn converged(self) -> bool {
+        matches!(self, Self::Optimal | Self::Acceptable)
+    }
+
     /// The name in reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -236,14 +241,7 @@ fn read_point(
     let limit_values = problem
         .limits
         .iter()
-        .map(|l| match l.quantity {
-            PathQuantity::MaxQbarPa => flight.max_qbar.0,
-            PathQuantity::MaxQalphaPaDeg => flight.max_qalpha_pa_rad.0.to_degrees(),
-            PathQuantity::MaxAxialAccelG => flight.max_axial_accel_g.0,
-            PathQuantity::MaxAttitudeRateDegS => {
-                flight.max_attitude_rate_under_thrust(earth).0.to_degrees()
-            }
-        })
+        .map(|l| flight.largest(l.quantity, earth))
         .collect();
     Point {
         x: x.to_vec(),

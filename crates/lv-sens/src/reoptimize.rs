@@ -145,7 +145,7 @@ impl Reoptimize<'_> {
                 return Reoptimized::none(ReoptimizeStatus::Failed, self.problem.free.len(), reason)
             }
         };
-        let converged = matches!(o.outcome, Outcome::Optimal | Outcome::Acceptable);
+        let converged = o.outcome.converged();
         let met = o.point.meets(self.problem);
         let optimum = o.point.objective.filter(|_| converged && met);
         let reference = self.nominal.point.objective;

@@ -6,7 +6,7 @@ use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
 use lv_core::model::{short_number, Optimization};
-use lv_sens::optimize::{optimize, problem_of, Optimized, Outcome};
+use lv_sens::optimize::{optimize, problem_of, Optimized};
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -40,7 +40,7 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     let r = optimize(&doc, &problem, a.dof).map_err(|e| BadInput(e.to_string()))?;
     print_result(out, &problem, &r)?;
     let met = r.point.meets(&problem);
-    let converged = matches!(r.outcome, Outcome::Optimal | Outcome::Acceptable);
+    let converged = r.outcome.converged();
     match &a.out {
         Some(path) => {
             let text = r.tuned_text(&problem, &command_line(a))?;
@@ -126,17 +126,7 @@ fn print_problem(out: &mut dyn Write, p: &Optimization, dof: Dof) -> io::Result<
         p.objective.quantity()
     )?;
     writeln!(out, "free fields (start, bounds, scale): {}", p.free.len())?;
-    for f in &p.free {
-        writeln!(
-            out,
-            "  {}: {} in [{}, {}], scale {}",
-            f.path, f.start, f.lower, f.upper, f.scale
-        )?;
-    }
-    writeln!(out, "goals:")?;
-    for g in &p.goals {
-        writeln!(out, "  {g}")?;
-    }
+    super::target::print_free_and_goals(out, &p.free, &p.goals)?;
     if !p.limits.is_empty() {
         writeln!(out, "limits:")?;
         for l in &p.limits {

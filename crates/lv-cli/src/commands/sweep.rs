@@ -10,7 +10,7 @@ use lv_core::mission::MissionDocument;
 use lv_core::model::{short_number, Optimization};
 use lv_core::params::Parameter;
 use lv_sens::cases::{linspace, oat_cases};
-use lv_sens::optimize::{optimize, problem_of, Optimized, Outcome};
+use lv_sens::optimize::{optimize, problem_of, Optimized};
 use lv_sens::problem::TargetingProblem;
 use lv_sens::record::{sweep_columns, sweep_row};
 use lv_sens::reoptimize::{fitted_ratio, reoptimize_columns, reoptimize_row, Reoptimize};
@@ -295,7 +295,7 @@ fn optimize_nominal(
     )?;
     out.flush()?;
     let nominal = optimize(doc, problem, dof).map_err(|e| BadInput(e.to_string()))?;
-    let converged = matches!(nominal.outcome, Outcome::Optimal | Outcome::Acceptable);
+    let converged = nominal.outcome.converged();
     writeln!(
         out,
         "  nominal optimum {} = {} ({}; {} flights, {} iterations, {:.1} s; KKT dual infeasibility {:.2e})\n",

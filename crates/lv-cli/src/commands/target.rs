@@ -5,7 +5,7 @@ use crate::output::write_atomically;
 use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
-use lv_core::model::GoalRequest;
+use lv_core::model::{FreeSpec, GoalRequest, GoalSpec};
 use lv_sens::problem::{insertion_values, Overrides, Targeted, TargetingProblem};
 use lv_sens::targeting::{Iteration, TargetingError};
 use std::io::{self, Write};
@@ -241,7 +241,23 @@ fn command_line(a: &TargetArgs) -> String {
 /// remaining freedom is used.
 pub fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()> {
     writeln!(out, "free parameters (start, bounds, scale):")?;
-    for f in &p.free {
+    print_free_and_goals(out, &p.free, &p.goals)?;
+    writeln!(
+        out,
+        "{}; at most {} flights",
+        p.freedom().describe(),
+        p.max_flights
+    )
+}
+
+/// One line per free field (its key path, the name it was given when that differs, start,
+/// bounds and scale), then the goals: the part `lvs target` and `lvs optimize` print alike.
+pub fn print_free_and_goals(
+    out: &mut dyn Write,
+    free: &[FreeSpec],
+    goals: &[GoalSpec],
+) -> io::Result<()> {
+    for f in free {
         let alias = if f.name == f.path.to_string() {
             String::new()
         } else {
@@ -254,15 +270,10 @@ pub fn print_problem(out: &mut dyn Write, p: &TargetingProblem) -> io::Result<()
         )?;
     }
     writeln!(out, "goals:")?;
-    for g in &p.goals {
+    for g in goals {
         writeln!(out, "  {g}")?;
     }
-    writeln!(
-        out,
-        "{}; at most {} flights",
-        p.freedom().describe(),
-        p.max_flights
-    )
+    Ok(())
 }
 
 fn print_iterations(
