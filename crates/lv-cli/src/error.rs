@@ -5,7 +5,7 @@
 //! | 0 | done as planned (also when stdout is closed early, e.g. `\| head`) |
 //! | 1 | a goal not met: `lvs target` stopped without meeting its goals, or `lvs optimize` without meeting its goals and limits or without converging |
 //! | 2 | bad input: the mission file, a table it names, an argument; nothing is written |
-//! | 3 | a flight ended in `impact` before its plan ended, or `diverged`; its outputs are written |
+//! | 3 | a flight ended in `impact` before its plan ended, `diverged` or `guidance_failed`; its outputs are written |
 //! | 4 | any other failure (an output that could not be written, for example) |
 
 use lv_core::MissionError;
@@ -19,7 +19,7 @@ Exit codes:
   1  a goal not met: lvs target stopped without meeting its goals, or lvs optimize
      without meeting its goals and limits or without converging
   2  bad input: the mission file, a table it names, an argument; nothing is written
-  3  a flight ended in impact before its plan ended, or diverged; its outputs are written
+  3  a flight ended in impact before its plan ended, diverged or guidance_failed; its outputs are written
   4  any other failure (an output that could not be written, for example)";
 
 /// Input the user can fix: exit code 2.
@@ -32,7 +32,7 @@ pub struct BadInput(pub String);
 #[error("{0}")]
 pub struct GoalNotMet(pub String);
 
-/// A flight that ended in `impact` before its plan ended, or `diverged`, after its outputs
+/// A flight that ended in `impact` before its plan ended, `diverged` or `guidance_failed`, after its outputs
 /// were written: exit code 3.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]

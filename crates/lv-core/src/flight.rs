@@ -44,16 +44,26 @@ pub enum FlightStatus {
         /// Why.
         reason: String,
     },
+    /// Closed-loop guidance found no steering to its target (at its first cycle, or in
+    /// several cycles running): the flight stops there rather than fly on without it.
+    GuidanceFailed {
+        /// Why.
+        reason: String,
+    },
 }
 
 impl FlightStatus {
     /// Whether the flight ended as its plan says (at insertion, orbital or not, or at
     /// `flight.end_time_s`): false for `impact` and `diverged` (`lvs run`'s exit code 3).
     pub fn ended_as_planned(&self) -> bool {
-        !matches!(self, Self::Impact | Self::Diverged { .. })
+        !matches!(
+            self,
+            Self::Impact | Self::Diverged { .. } | Self::GuidanceFailed { .. }
+        )
     }
 
-    /// Short name (`orbit`, `suborbital`, `impact`, `diverged`).
+    /// Short name (`orbit`, `suborbital`, `impact`, `ended`, `diverged`,
+    /// `guidance_failed`).
     pub fn name(&self) -> &'static str {
         match self {
             Self::Orbit => "orbit",
@@ -61,6 +71,15 @@ impl FlightStatus {
             Self::Impact => "impact",
             Self::Ended => "ended",
             Self::Diverged { .. } => "diverged",
+            Self::GuidanceFailed { .. } => "guidance_failed",
+        }
+    }
+
+    /// Why the flight stopped early (`diverged`, `guidance_failed`).
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Self::Diverged { reason } | Self::GuidanceFailed { reason } => Some(reason),
+            _ => None,
         }
     }
 }
@@ -347,6 +366,8 @@ pub struct Flight {
     pub dropped: Vec<DroppedBody>,
     /// The planet it flew over (what the outputs' impact points need).
     pub planet: crate::iip::Planet,
+    /// What closed-loop guidance did, when a phase flew it.
+    pub guidance: Option<crate::closed_loop::GuidanceReport>,
 }
 
 impl Flight {
@@ -410,6 +431,8 @@ enum Scheduled {
     Restart,
     /// Stage k separates (after its burnout, before the stage above lights).
     Separation(usize),
+    /// The next closed-loop guidance cycle.
+    GuidanceCycle,
     End,
 }
 
@@ -430,6 +453,8 @@ enum Condition {
     SteeringAltitude(usize, f64),
     /// Steering phase i starts as the dynamic pressure falls below its value after max-q, Pa.
     SteeringQbar(usize, f64),
+    /// Closed-loop guidance cuts stage k off as the energy v²/2 + V reaches its value, J/kg.
+    GuidedCutoff(usize, f64),
 }
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
@@ -497,7 +522,26 @@ struct Simulation<'m> {
     restart_burn: Option<crate::vehicle::RestartBurn>,
     /// Steering phases started on a condition (altitude, dynamic pressure) already.
     condition_phase_fired: Vec<bool>,
+    /// The closed-loop guidance phase in force.
+    closed_loop: Option<ClosedLoopRun>,
+    /// What closed-loop guidance did.
+    guidance_report: Option<crate::closed_loop::GuidanceReport>,
 }
+
+/// A closed-loop guidance phase under way.
+#[derive(Debug, Clone)]
+struct ClosedLoopRun {
+    law: crate::closed_loop::ClosedLoopLaw,
+    memory: crate::closed_loop::SolverMemory,
+    last: Option<crate::closed_loop::Solution>,
+    /// Cycles running without a solution.
+    failures_running: u32,
+    /// The energy the top stage cuts off at, once the last solution is held.
+    cutoff_energy_j_kg: Option<f64>,
+}
+
+/// Cycles running without a solution after which a guided flight stops.
+const MAX_FAILED_GUIDANCE_CYCLES: u32 = 5;
 
 /// Longest step the adaptive method may take, s.
 const ADAPTIVE_MAX_STEP_S: f64 = 10.0;
@@ -641,6 +685,8 @@ impl<'m> Simulation<'m> {
             restarts_done: 0,
             restart_burn: None,
             condition_phase_fired: vec![false; mission.flight.steering.len()],
+            closed_loop: None,
+            guidance_report: None,
         };
         sim.refresh_fixed_mass();
         sim
@@ -696,18 +742,11 @@ impl<'m> Simulation<'m> {
     }
 
     /// The condition events watched in the current configuration.
-    fn conditions(&self) -> [Option<Condition>; 8] {
+    fn conditions(&self) -> [Option<Condition>; 9] {
         if self.on_pad {
-            return [
-                Some(Condition::Liftoff),
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-            ];
+            let mut only = [None; 9];
+            only[0] = Some(Condition::Liftoff);
+            return only;
         }
         // The burning stage's cutoff condition, if it has one.
         let cutoff = self.active.filter(|_| self.active_burning).and_then(|k| {
@@ -753,7 +792,27 @@ impl<'m> Simulation<'m> {
             cutoff,
             self.next_steering_condition(false),
             self.next_steering_condition(true),
+            self.guided_cutoff(),
         ]
+    }
+
+    /// The guided cutoff of the burning top stage, once guidance holds its last solution.
+    fn guided_cutoff(&self) -> Option<Condition> {
+        let energy = self.closed_loop.as_ref()?.cutoff_energy_j_kg?;
+        let k = self.active.filter(|_| self.active_burning)?;
+        self.mission
+            .vehicle
+            .is_last(StageNumber::of_index(k))
+            .then_some(Condition::GuidedCutoff(k, energy))
+    }
+
+    /// Specific mechanical energy v²/2 + V (inertial speed, the gravity model's
+    /// potential), J/kg, at `x` with altitude `alt_m`: what guided cutoff watches.
+    fn mechanical_energy_j_kg(&self, x: &StateVector, alt_m: f64) -> f64 {
+        let r = Vector3::new(x[0], x[1], x[2]);
+        let v_inertial =
+            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        0.5 * v_inertial.norm_squared() + self.mission.gravity.potential_j_kg(&r, alt_m)
     }
 
     /// The steering phase on an altitude (`qbar`: on a dynamic pressure after max-q) that
@@ -821,6 +880,7 @@ impl<'m> Simulation<'m> {
                 .apogee_timing(x)
                 .map_or(-1.0, |(since, _)| since - offset_s),
             Condition::Cutoff(_, c) => self.cutoff_value(c, x),
+            Condition::GuidedCutoff(_, e) => self.mechanical_energy_j_kg(x, d.alt_geodetic_m) - e,
         }
     }
 
@@ -1154,6 +1214,12 @@ impl<'m> Simulation<'m> {
             }
             Condition::ApogeeIgnition(k, _) => self.ignite(k),
             Condition::Cutoff(k, _) => self.cut_off(k),
+            Condition::GuidedCutoff(k, _) => {
+                if let Some(r) = self.guidance_report.as_mut() {
+                    r.cut_off_on_target = true;
+                }
+                self.cut_off(k);
+            }
             Condition::ApogeeRestart(_) => self.restart(),
             Condition::SteeringAltitude(i, _) | Condition::SteeringQbar(i, _) => {
                 self.condition_phase_fired[i] = true;
@@ -1173,6 +1239,10 @@ impl<'m> Simulation<'m> {
         self.record_event(event);
         self.steering_after(StageEvent::Burnout, k);
         if self.mission.vehicle.is_last(stage) {
+            // Closed-loop guidance ends with the top stage's burn.
+            self.closed_loop = None;
+            self.schedule
+                .retain(|e| !matches!(e.1, Scheduled::GuidanceCycle));
             // A later burn to come, or the insertion.
             match self.pending_restart().map(|r| r.rule) {
                 None => self.insert(),
@@ -1426,6 +1496,248 @@ impl<'m> Simulation<'m> {
         };
         self.mode = self.guidance.mode_for(&phase.law, self.t_s, origin_s, &q);
         self.record_event(EventKind::SteeringPhase { phase: i + 1 });
+        self.schedule
+            .retain(|e| !matches!(e.1, Scheduled::GuidanceCycle));
+        self.closed_loop = match &phase.law {
+            SteeringLaw::ClosedLoop(law) => Some(ClosedLoopRun {
+                law: *law,
+                memory: Default::default(),
+                last: None,
+                failures_running: 0,
+                cutoff_energy_j_kg: None,
+            }),
+            _ => None,
+        };
+        if self.closed_loop.is_some() {
+            self.guidance_report = Some(crate::closed_loop::GuidanceReport {
+                phase: i + 1,
+                cycles: 0,
+                failed_cycles: 0,
+                predictions: 0,
+                last: None,
+                cut_off_on_target: false,
+            });
+            self.guidance_cycle();
+        }
+    }
+
+    /// The flight ahead as the guidance predicts it: the burning stage's rest, the coasts
+    /// and the burns of the stages above, the top stage's burn last (its planned end: its
+    /// propellant's).
+    fn arcs_ahead(
+        &self,
+        step_s: f64,
+    ) -> Result<Vec<crate::closed_loop::Arc<'m>>, crate::closed_loop::GuidanceError> {
+        use crate::closed_loop::{Arc, GuidanceError};
+        let stages = &self.mission.vehicle.stages;
+        let arc = |start_s: f64, end_s: f64, burn, mass_at_start_kg| Arc {
+            start_s,
+            end_s,
+            burn,
+            mass_at_start_kg,
+            steps: (((end_s - start_s) / step_s).ceil() as usize).max(2),
+        };
+        let mut arcs = Vec::new();
+        let mut t = self.t_s;
+        let next = match self.active {
+            Some(k) if self.active_burning => {
+                let p = &stages[k].propulsion;
+                let ignition = self.ignition_s[k];
+                let end = ignition + p.nominal_burn_time_s().unwrap_or(0.0);
+                arcs.push(arc(t, end.max(t), Some((p, ignition)), None));
+                t = end.max(t);
+                k + 1
+            }
+            Some(k) => k + 1,
+            None => self.bottom + usize::from(self.ignition_s[self.bottom].is_finite()),
+        };
+        for (j, stage) in stages.iter().enumerate().skip(next) {
+            let scheduled = self.schedule.iter().find_map(|e| match e.1 {
+                Scheduled::Ignition(i) if i == j => Some(e.0),
+                _ => None,
+            });
+            let rule = self.mission.flight.ignition_of(StageNumber::of_index(j));
+            let ignition = match (scheduled, rule) {
+                (Some(s), _) => s,
+                (None, Some(IgnitionRule::Clock { time_s })) => time_s.max(t),
+                (None, Some(IgnitionRule::AfterBurnout { delay_s })) => t + delay_s,
+                (None, Some(IgnitionRule::Apogee { .. })) => {
+                    return Err(GuidanceError::Unsupported(format!(
+                        "stage {} lights at an offset from apogee, which the guidance's prediction does not model yet",
+                        j + 1
+                    )))
+                }
+                (None, None) => break,
+            };
+            if ignition > t {
+                arcs.push(arc(t, ignition, None, None));
+            }
+            let p = &stage.propulsion;
+            let end = ignition + p.nominal_burn_time_s().unwrap_or(0.0);
+            let mass = self.mission.vehicle.mass_above_kg(j - 1, self.fairing_on);
+            arcs.push(arc(ignition, end, Some((p, ignition)), Some(mass)));
+            t = end;
+        }
+        let top = stages.len() - 1;
+        let last_is_top = arcs
+            .last()
+            .and_then(|a| a.burn)
+            .is_some_and(|(p, _)| std::ptr::eq(p, &stages[top].propulsion));
+        if !last_is_top {
+            return Err(GuidanceError::Unsupported(
+                "the top stage's burn is over: nothing is left to guide".into(),
+            ));
+        }
+        Ok(arcs)
+    }
+
+    /// One guidance cycle: solve from the state now, fly the solution until the next cycle
+    /// (or hold it to the cutoff); without a solution fly the last one on, and stop the
+    /// flight (`guidance_failed`) at the first cycle or after several failing running.
+    fn guidance_cycle(&mut self) {
+        use crate::closed_loop::{Geometry, Model, Problem, Unknowns};
+        let Some(run) = self.closed_loop.clone() else {
+            return;
+        };
+        let law = run.law;
+        let mission = self.mission;
+        // A cycle at an event (a phase keyed to an ignition) comes before the flight's own
+        // refresh after it: the mass must be the stack's as it is now.
+        self.refresh_fixed_mass();
+        let (r_eci, v_eci) = mission.earth_rotation.ecef_to_eci(
+            self.t_s,
+            &Vector3::new(self.x[0], self.x[1], self.x[2]),
+            &Vector3::new(self.x[3], self.x[4], self.x[5]),
+        );
+        let point = crate::dynamics::derivative(&self.context(), self.t_s, &self.x);
+        let solved = self.arcs_ahead(law.predictor_step_s).and_then(|mut arcs| {
+            let mass_kg = point
+                .as_ref()
+                .map(|(_, d)| d.mass.mass_kg)
+                .map_err(|e| crate::closed_loop::GuidanceError::Unsupported(e.to_string()))?;
+            let geometry = if mission.shape.has_orbits() {
+                Geometry::Round {
+                    reference_radius_m: mission.shape.equatorial_radius_m(),
+                }
+            } else {
+                Geometry::Flat {
+                    up_eci: mission.earth_rotation.dcm_eci_from_ecef(self.t_s) * Vector3::x(),
+                }
+            };
+            let last = arcs.last().expect("arcs_ahead ends on the top stage");
+            let last_available_s = last.end_s - last.start_s;
+            let mut problem = Problem {
+                model: Model {
+                    gravity: &mission.gravity,
+                    uniform_down_eci: -geometry.up(&r_eci),
+                },
+                geometry,
+                target: law.target,
+                launch_plane: self.guidance.launch_plane(),
+                arcs: Vec::new(),
+                last_available_s,
+                now_s: self.t_s,
+                r_eci,
+                v_eci,
+                mass_kg,
+            };
+            let last_start_s = last.start_s;
+            let z0 = match run.last {
+                Some(prev) => {
+                    let dt = self.t_s - prev.steering.t_ref_s;
+                    let s = &prev.steering;
+                    let lv = s.lambda_v_eci - s.lambda_r_eci * dt;
+                    let (lv, lr) = (lv / lv.norm(), s.lambda_r_eci / lv.norm());
+                    Unknowns::from_column_slice(&[
+                        lv.x,
+                        lv.y,
+                        lv.z,
+                        lr.x,
+                        lr.y,
+                        lr.z,
+                        prev.cutoff_s - last_start_s,
+                    ])
+                }
+                None => {
+                    problem.arcs.clone_from(&arcs);
+                    let GuidanceMode::ClosedLoop { steering } = &self.mode else {
+                        unreachable!("a closed-loop cycle flies the closed-loop mode")
+                    };
+                    problem.first_guess(&steering.lambda_v_eci)
+                }
+            };
+            // The top stage's burn in steps of its guessed length.
+            let last = arcs.last_mut().expect("arcs_ahead ends on the top stage");
+            last.steps = ((z0[6].max(0.0) / law.predictor_step_s).ceil() as usize).max(2);
+            problem.arcs = arcs;
+            let mut memory = run.memory.clone();
+            let solution = problem.solve(&z0, &mut memory)?;
+            Ok((solution, memory))
+        });
+        let report = self
+            .guidance_report
+            .as_mut()
+            .expect("a closed-loop phase has its report");
+        match solved {
+            Ok((solution, memory)) => {
+                report.cycles += 1;
+                report.predictions += u64::from(solution.predictions);
+                report.last = Some(solution);
+                self.mode = GuidanceMode::ClosedLoop {
+                    steering: solution.steering,
+                };
+                let top_burning = self
+                    .active
+                    .filter(|_| self.active_burning)
+                    .is_some_and(|k| self.mission.vehicle.is_last(StageNumber::of_index(k)));
+                let holding = top_burning && solution.cutoff_s - self.t_s <= law.hold_s;
+                let run = self.closed_loop.as_mut().expect("checked above");
+                run.memory = memory;
+                run.last = Some(solution);
+                run.failures_running = 0;
+                if holding {
+                    run.cutoff_energy_j_kg = Some(solution.terminal_energy_j_kg);
+                    let alt = self.context_altitude_m();
+                    if self.mechanical_energy_j_kg(&self.x, alt) >= solution.terminal_energy_j_kg {
+                        let k = self.active.expect("the top stage burns");
+                        if let Some(r) = self.guidance_report.as_mut() {
+                            r.cut_off_on_target = true;
+                        }
+                        self.cut_off(k);
+                    }
+                } else {
+                    self.schedule_guidance_cycle(self.t_s + law.cycle_s);
+                }
+            }
+            Err(e) => {
+                report.failed_cycles += 1;
+                let run = self.closed_loop.as_mut().expect("checked above");
+                run.failures_running += 1;
+                run.memory = Default::default();
+                if run.last.is_none() || run.failures_running >= MAX_FAILED_GUIDANCE_CYCLES {
+                    let phase = report.phase;
+                    self.status = Some(FlightStatus::GuidanceFailed {
+                        reason: format!(
+                            "closed-loop guidance (steering phase {phase}) at {:.3} s: {e}",
+                            self.t_s
+                        ),
+                    });
+                } else {
+                    self.schedule_guidance_cycle(self.t_s + law.cycle_s);
+                }
+            }
+        }
+    }
+
+    /// The altitude of the state now, m.
+    fn context_altitude_m(&self) -> f64 {
+        let r = Vector3::new(self.x[0], self.x[1], self.x[2]);
+        self.mission.shape.altitude_and_ned(&r).0
+    }
+
+    fn schedule_guidance_cycle(&mut self, t: f64) {
+        let at = self.schedule.partition_point(|e| e.0 <= t);
+        self.schedule.insert(at, (t, Scheduled::GuidanceCycle));
     }
 
     /// Steering phases keyed to stage `k`'s `event`, which happened now: each starts after
@@ -1492,6 +1804,11 @@ impl<'m> Simulation<'m> {
                 self.engine_stopped(k, event);
             }
             Scheduled::Restart => self.restart(),
+            Scheduled::GuidanceCycle => {
+                if self.closed_loop.is_some() {
+                    self.guidance_cycle();
+                }
+            }
             Scheduled::Separation(k) => self.separate(k),
             Scheduled::BoosterIgnition(g) => {
                 self.record_event(EventKind::BoosterIgnition { group: g + 1 })
@@ -1661,6 +1978,7 @@ impl<'m> Simulation<'m> {
             has_fins: self.mission.vehicle.has_fins(),
             dropped: self.dropped,
             planet: crate::iip::Planet::of(self.mission),
+            guidance: self.guidance_report,
         }
     }
 }

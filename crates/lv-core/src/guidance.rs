@@ -2,6 +2,7 @@
 //! `q_body_from_ecef`. The 3DOF model flies these exactly; the 6DOF model's autopilot
 //! ([`crate::control`]) follows them.
 
+use crate::closed_loop::{FixedPlane, Steering};
 use crate::frames::{
     dcm_from_quat, quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, EarthRotation,
     Euler321, Matrix3, Quaternion, Vector3,
@@ -59,11 +60,17 @@ pub enum GuidanceMode {
         /// Azimuth from the launch north toward east, rad.
         yaw_rad: f64,
     },
+    /// Closed-loop guidance: the latest cycle's solution.
+    ClosedLoop {
+        /// The law flown until the next cycle.
+        steering: Steering,
+    },
 }
 
 /// The guidance law in force, as the trajectory's `phase` column names it
 /// ([`std::fmt::Display`]: `vertical`, `pitchover`, `gravity_turn`, `inertial_hold`,
-/// `pitch_program`, `local_horizontal`, `inertial_program`).
+/// `pitch_program`, `local_horizontal`, `inertial_program`, `bilinear_tangent`,
+/// `closed_loop`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum GuidancePhase {
     /// [`GuidanceMode::Vertical`].
@@ -82,6 +89,8 @@ pub enum GuidancePhase {
     InertialProgram,
     /// [`GuidanceMode::BilinearTangent`].
     BilinearTangent,
+    /// [`GuidanceMode::ClosedLoop`].
+    ClosedLoop,
 }
 
 impl GuidancePhase {
@@ -96,6 +105,7 @@ impl GuidancePhase {
             Self::LocalHorizontal => "local_horizontal",
             Self::InertialProgram => "inertial_program",
             Self::BilinearTangent => "bilinear_tangent",
+            Self::ClosedLoop => "closed_loop",
         }
     }
 }
@@ -131,6 +141,7 @@ impl GuidanceMode {
             Self::LocalHorizontal { .. } => GuidancePhase::LocalHorizontal,
             Self::InertialProgram { .. } => GuidancePhase::InertialProgram,
             Self::BilinearTangent { .. } => GuidancePhase::BilinearTangent,
+            Self::ClosedLoop { .. } => GuidancePhase::ClosedLoop,
         }
     }
 }
@@ -147,6 +158,9 @@ pub struct Guidance {
     aim_inclination_rad: Option<f64>,
     /// The launch inertial frame: the launch site's NED frame at lift-off, fixed in ECI.
     q_launch_ned_from_eci: Quaternion,
+    /// The plane fixed in ECI at lift-off that holds the launch site's vertical (through
+    /// the planet's centre on a round planet) and the launch azimuth.
+    launch_plane: FixedPlane,
 }
 
 /// Time constant with which inclination steering turns the inertial velocity onto the
@@ -159,6 +173,23 @@ impl Guidance {
     /// Guidance for `mission`.
     pub fn new(mission: &Mission) -> Self {
         let f = &mission.flight;
+        let c_ned_from_eci = mission
+            .shape
+            .dcm_ned_from_ecef(mission.launch_site.lat_rad, mission.launch_site.lon_rad)
+            * mission.earth_rotation.dcm_ecef_from_eci(0.0);
+        let r_site_eci = mission.earth_rotation.dcm_eci_from_ecef(0.0)
+            * mission.shape.geodetic_to_ecef(&mission.launch_site);
+        let (north, east) = (
+            c_ned_from_eci.row(0).transpose(),
+            c_ned_from_eci.row(1).transpose(),
+        );
+        let along = f.azimuth_rad.cos() * north + f.azimuth_rad.sin() * east;
+        let up = if mission.shape.has_orbits() {
+            r_site_eci.normalize()
+        } else {
+            -c_ned_from_eci.row(2).transpose()
+        };
+        let normal_eci = up.cross(&along).normalize();
         Self {
             azimuth_rad: f.azimuth_rad,
             // Without a pitch-over the law is never entered.
@@ -169,13 +200,22 @@ impl Guidance {
             aim_inclination_rad: f
                 .steering_inclination_rad
                 .or(mission.target.map(|t| t.inclination_rad)),
-            q_launch_ned_from_eci: quat_from_dcm(
-                &(mission
-                    .shape
-                    .dcm_ned_from_ecef(mission.launch_site.lat_rad, mission.launch_site.lon_rad)
-                    * mission.earth_rotation.dcm_ecef_from_eci(0.0)),
-            ),
+            q_launch_ned_from_eci: quat_from_dcm(&c_ned_from_eci),
+            launch_plane: FixedPlane {
+                normal_eci,
+                offset_m: if mission.shape.has_orbits() {
+                    0.0
+                } else {
+                    r_site_eci.dot(&normal_eci)
+                },
+            },
         }
+    }
+
+    /// The launch plane: fixed in ECI at lift-off, holding the launch site's vertical and
+    /// the launch azimuth ([`crate::closed_loop::TargetPlane::Launch`]).
+    pub fn launch_plane(&self) -> FixedPlane {
+        self.launch_plane
     }
 
     /// The mode for a steering law of the flight plan; an inertial hold takes the attitude
@@ -239,6 +279,15 @@ impl Guidance {
                 c: *c,
                 d_per_s: *d_per_s,
                 yaw_rad: *yaw_rad,
+            },
+            // Until the first solution (at once): along the body x axis now.
+            SteeringLaw::ClosedLoop(_) => GuidanceMode::ClosedLoop {
+                steering: Steering {
+                    t_ref_s: t_s,
+                    lambda_v_eci: self.earth.dcm_eci_from_ecef(t_s)
+                        * dcm_from_quat(q_body_from_ecef).row(0).transpose(),
+                    lambda_r_eci: Vector3::zeros(),
+                },
             },
         }
     }
@@ -344,6 +393,10 @@ impl Guidance {
                 // atan2 keeps θ continuous where the denominator passes through zero.
                 let pitch = (a + b_per_s * tau).atan2(c + d_per_s * tau);
                 self.launch_attitude(pitch, *yaw_rad, t_s)
+            }
+            GuidanceMode::ClosedLoop { steering } => {
+                let dir_ecef = self.earth.dcm_ecef_from_eci(t_s) * steering.direction_eci(t_s);
+                quat_from_x_axis_zero_roll(&dir_ecef, &c_ned_ecef.row(2).transpose())
             }
             GuidanceMode::LocalHorizontal { pitch_offset_rad } => self.in_plane(
                 *pitch_offset_rad,

@@ -11,6 +11,7 @@
 
 #![warn(missing_docs)]
 
+pub mod closed_loop;
 pub mod control;
 pub mod dynamics;
 pub mod environment;

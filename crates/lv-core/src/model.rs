@@ -169,6 +169,9 @@ pub enum SteeringLaw {
         /// Azimuth of the body x axis from the launch north toward east, rad.
         yaw_rad: f64,
     },
+    /// Closed-loop guidance to a target at the top stage's cutoff, solved again every
+    /// cycle ([`crate::closed_loop`]).
+    ClosedLoop(crate::closed_loop::ClosedLoopLaw),
 }
 
 /// A steering phase.

@@ -383,6 +383,44 @@ pub struct FlightSummary {
     /// Where what the vehicle dropped came down, in the order it left.
     #[serde(default)]
     pub impacts: Vec<FallRecord>,
+    /// What closed-loop guidance did, when a phase flew it.
+    #[serde(default)]
+    pub guidance: Option<GuidanceSummary>,
+}
+
+/// `summary.json`'s `guidance`: closed-loop guidance in one flight.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GuidanceSummary {
+    /// The guided steering phase, from 1.
+    pub phase: usize,
+    /// Cycles that found a solution.
+    pub cycles: u32,
+    /// Cycles that found none (the previous solution flown on).
+    pub failed_cycles: u32,
+    /// Predictions flown in all.
+    pub predictions: u64,
+    /// Whether the top stage cut off on the target's energy (false: its propellant ran out
+    /// first, or the flight ended before).
+    pub cut_off_on_target: bool,
+    /// The last solution's cutoff time, s.
+    pub predicted_cutoff_t_s: Option<f64>,
+    /// The propellant the last solution lacked to reach the target, kg (0: within reach).
+    pub shortfall_kg: f64,
+}
+
+impl GuidanceSummary {
+    /// The summary of a flight's guidance report.
+    pub fn of(r: &lv_core::closed_loop::GuidanceReport) -> Self {
+        Self {
+            phase: r.phase,
+            cycles: r.cycles,
+            failed_cycles: r.failed_cycles,
+            predictions: r.predictions,
+            cut_off_on_target: r.cut_off_on_target,
+            predicted_cutoff_t_s: r.last.map(|s| s.cutoff_s),
+            shortfall_kg: r.shortfall_kg(),
+        }
+    }
 }
 
 /// One dropped body's fall (`summary.json`'s `impacts`, a row of `impacts.csv`): the
@@ -506,10 +544,7 @@ impl FlightSummary {
             }
             _ => None,
         };
-        let reason = match &flight.status {
-            FlightStatus::Diverged { reason } => Some(reason.clone()),
-            _ => None,
-        };
+        let reason = flight.status.reason().map(str::to_string);
         Self {
             mission: mission.name.clone(),
             dof,
@@ -526,6 +561,7 @@ impl FlightSummary {
             insertion: InsertionRecord::from_flight(flight),
             target,
             impacts: falls.iter().map(FallRecord::of).collect(),
+            guidance: flight.guidance.as_ref().map(GuidanceSummary::of),
         }
     }
 

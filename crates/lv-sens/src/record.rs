@@ -163,6 +163,8 @@ pub enum CaseStatus {
     Ended,
     /// The flight could not continue (the record's reason says why).
     Diverged,
+    /// Closed-loop guidance found no steering to its target (the record's reason says why).
+    GuidanceFailed,
     /// The case's mission could not be built (the record's reason says why).
     Invalid,
 }
@@ -176,6 +178,7 @@ impl CaseStatus {
             FlightStatus::Impact => Self::Impact,
             FlightStatus::Ended => Self::Ended,
             FlightStatus::Diverged { .. } => Self::Diverged,
+            FlightStatus::GuidanceFailed { .. } => Self::GuidanceFailed,
         }
     }
 
@@ -188,6 +191,7 @@ impl CaseStatus {
             Self::Impact => FlightStatus::Impact.name(),
             Self::Ended => FlightStatus::Ended.name(),
             Self::Diverged => "diverged",
+            Self::GuidanceFailed => "guidance_failed",
         }
     }
 }
@@ -386,10 +390,7 @@ impl CaseRecord {
         f: &Flight,
         target: Option<Target>,
     ) -> Self {
-        let reason = match &f.status {
-            FlightStatus::Diverged { reason } => reason.clone(),
-            _ => String::new(),
-        };
+        let reason = f.status.reason().unwrap_or_default().to_string();
         Self {
             index,
             label,

@@ -114,14 +114,15 @@ class Flight:
     @property
     def status(self) -> str:
         """``orbit``, ``suborbital`` (final-stage burnout reached, perigee above or below
-        100 km), ``ended`` (the plan's end time), ``impact`` or ``diverged``."""
+        100 km), ``ended`` (the plan's end time), ``impact``, ``diverged`` or
+        ``guidance_failed`` (closed-loop guidance found no steering to its target)."""
         return str(self.summary["status"])
 
     @property
     def completed(self) -> bool:
-        """Whether the flight ended as planned: false for ``impact`` and ``diverged`` (exit
-        code 3 of ``lvs run``)."""
-        return self.status not in ("impact", "diverged")
+        """Whether the flight ended as planned: false for ``impact``, ``diverged`` and
+        ``guidance_failed`` (exit code 3 of ``lvs run``)."""
+        return self.status not in ("impact", "diverged", "guidance_failed")
 
     def raise_for_status(self) -> Flight:
         """Raises :class:`FlightEndedEarly` unless the flight :attr:`completed`; returns the

@@ -435,6 +435,26 @@ fn write_phase_budget(out: &mut impl Write, m: &Mission, carried: usize) -> Resu
     Ok(())
 }
 
+/// A closed-loop law's target and cycle, for printing.
+fn closed_loop_summary(law: &lv_core::closed_loop::ClosedLoopLaw) -> String {
+    use lv_core::closed_loop::TargetPlane;
+    let t = &law.target;
+    let plane = match t.plane {
+        TargetPlane::Inclination { inclination_rad } => {
+            format!("inclination {:.4} deg", inclination_rad.to_degrees())
+        }
+        TargetPlane::Launch => "the launch plane".to_string(),
+    };
+    format!(
+        "closed_loop to {:.3} km, {:.3} m/s, flight path {:.3} deg, {plane} (every {} s, held for the last {} s)",
+        t.altitude_m / 1e3,
+        t.speed_mps,
+        t.flight_path_rad.to_degrees(),
+        law.cycle_s,
+        law.hold_s
+    )
+}
+
 /// The steering phases, for printing: `phase 1 at 24 s: gravity_turn; phase 2 0 s after
 /// stage 3 ignition: pitch_program (times from the phase start); …`.
 fn steering_phases(m: &Mission) -> String {
@@ -459,6 +479,9 @@ fn steering_phases(m: &Mission) -> String {
                     "inertial_program (times from the phase start)"
                 }
                 (SteeringLaw::BilinearTangent { .. }, _) => "bilinear_tangent",
+                (SteeringLaw::ClosedLoop(law), _) => {
+                    return format!("phase {} {}: {}", i + 1, p.start, closed_loop_summary(law))
+                }
             };
             format!("phase {} {}: {law}", i + 1, p.start)
         })

@@ -89,7 +89,8 @@ pub fn run(
     ended_as_planned(&flight)
 }
 
-/// Exit code 3 for a flight that ended in `impact` before its plan ended, or `diverged`.
+/// Exit code 3 for a flight that ended in `impact` before its plan ended, `diverged` or
+/// `guidance_failed`.
 pub fn ended_as_planned(flight: &lv_core::flight::Flight) -> Result<()> {
     use lv_core::flight::FlightStatus;
     if flight.status.ended_as_planned() {
@@ -97,6 +98,7 @@ pub fn ended_as_planned(flight: &lv_core::flight::Flight) -> Result<()> {
     }
     let why = match &flight.status {
         FlightStatus::Diverged { reason } => format!("the flight diverged: {reason}"),
+        FlightStatus::GuidanceFailed { reason } => format!("guidance failed: {reason}"),
         _ => format!(
             "the flight ended in impact at {} s, before its plan ended",
             flight.events.last().map_or(f64::NAN, |e| e.t_s)
@@ -124,8 +126,22 @@ fn print_summary(
         writeln!(out, "ignition  {}", super::ignition_rules(m))?;
     }
     writeln!(out, "status    {}", f.status.name())?;
-    if let lv_core::flight::FlightStatus::Diverged { reason } = &f.status {
+    if let Some(reason) = f.status.reason() {
         writeln!(out, "reason    {reason}")?;
+    }
+    if let Some(g) = &f.guidance {
+        let ending = match (g.cut_off_on_target, g.shortfall_kg()) {
+            (true, _) => "cut off on the target's energy".to_string(),
+            (false, s) if s > 0.0 => {
+                format!("out of reach: {s:.1} kg of propellant short, burnt to depletion")
+            }
+            (false, _) => "no guided cutoff".to_string(),
+        };
+        writeln!(
+            out,
+            "guidance  phase {}: {} cycles ({} without a solution), {} predictions; {ending}",
+            g.phase, g.cycles, g.failed_cycles, g.predictions
+        )?;
     }
     writeln!(
         out,

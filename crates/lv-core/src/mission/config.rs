@@ -928,6 +928,45 @@ pub enum SteeringLawConfig {
         /// Azimuth of the body x axis from the launch north toward east, deg.
         yaw_deg: f64,
     },
+    /// Closed-loop guidance ([`crate::closed_loop`]): every `cycle_s` the steering that
+    /// reaches the target with the most mass left is solved again from the current state,
+    /// and the top stage (liquid) cuts off on the target's energy. The target is given
+    /// here, or taken from `[target]` (its perigee: altitude, the speed there, a flight-path
+    /// angle of 0, its inclination). Without an inclination the plane is the launch plane
+    /// (fixed at lift-off: the launch site's vertical and the launch azimuth).
+    ClosedLoop {
+        /// Time between solutions, s (default 1).
+        #[serde(default = "default_guidance_cycle_s")]
+        cycle_s: f64,
+        /// Below this predicted time to cutoff the last solution is flown to the cutoff, s
+        /// (default 4).
+        #[serde(default = "default_guidance_hold_s")]
+        hold_s: f64,
+        /// Longest step of the guidance's own prediction (RK4), s (default 2).
+        #[serde(default = "default_predictor_step_s")]
+        predictor_step_s: f64,
+        /// Height at cutoff, km: above the equatorial radius on a round planet (as orbit
+        /// altitudes), above the plane on a flat one.
+        altitude_km: Option<f64>,
+        /// Inertial speed at cutoff, m/s.
+        speed_mps: Option<f64>,
+        /// Flight-path angle at cutoff above the local horizontal, deg (default 0).
+        flight_path_deg: Option<f64>,
+        /// Inclination of the plane at cutoff, deg, the node free (round planets).
+        inclination_deg: Option<f64>,
+    },
+}
+
+fn default_guidance_cycle_s() -> f64 {
+    1.0
+}
+
+fn default_guidance_hold_s() -> f64 {
+    4.0
+}
+
+fn default_predictor_step_s() -> f64 {
+    2.0
 }
 
 /// `[integrator]`.

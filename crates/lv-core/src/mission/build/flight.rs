@@ -13,6 +13,7 @@ pub(super) fn build_flight(
     initial: Option<&InitialStateConfig>,
     vehicle: &Vehicle,
     gravity: &crate::environment::GravityModel,
+    (shape, rotation_rad_s, target): (crate::frames::PlanetShape, f64, Option<&Target>),
 ) -> Result<FlightPlan, MissionError> {
     // A launch from the pad needs an azimuth and a pitch-over; a flight from an initial
     // state may have neither.
@@ -385,6 +386,35 @@ pub(super) fn build_flight(
                         .to_radians(),
                 }
             }
+            SteeringLawConfig::ClosedLoop {
+                cycle_s,
+                hold_s,
+                predictor_step_s,
+                altitude_km,
+                speed_mps,
+                flight_path_deg,
+                inclination_deg,
+            } => SteeringLaw::ClosedLoop(super::closed_loop::build_closed_loop(
+                ck,
+                &format!("{key}.law"),
+                &super::closed_loop::ClosedLoopSettings {
+                    cycle_s: *cycle_s,
+                    hold_s: *hold_s,
+                    predictor_step_s: *predictor_step_s,
+                    altitude_km: *altitude_km,
+                    speed_mps: *speed_mps,
+                    flight_path_deg: *flight_path_deg,
+                    inclination_deg: *inclination_deg,
+                },
+                &super::closed_loop::GuidanceContext {
+                    shape,
+                    rotation_rad_s,
+                    gravity,
+                    target,
+                    vehicle,
+                    has_restarts: !f.restart.is_empty(),
+                },
+            )?),
         };
         steering.push(SteeringPhase { start, law });
     }

@@ -5,6 +5,7 @@
 //! (`[environment.wind]`), [`planet`] (`[environment.earth]`, gravity, atmosphere); the
 //! rest (launch, target, integrator, dynamics) is here.
 
+mod closed_loop;
 mod flight;
 mod optimization;
 mod planet;
@@ -125,7 +126,14 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
             ));
         }
     }
-    let flight = build_flight(&ck, &c.flight, c.initial_state.as_ref(), &vehicle, &gravity)?;
+    let flight = build_flight(
+        &ck,
+        &c.flight,
+        c.initial_state.as_ref(),
+        &vehicle,
+        &gravity,
+        (shape, rotation_rad_s, target.as_ref()),
+    )?;
     let integrator = build_integrator(&ck, &c.integrator, &c.output)?;
     let a = &c.autopilot;
     let autopilot = AutopilotSettings {

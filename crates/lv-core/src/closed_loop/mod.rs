@@ -1,0 +1,535 @@
+//! Closed-loop ascent guidance (`law = { type = "closed_loop" }`): every guidance cycle,
+//! from the state the vehicle navigates, the steering to the target with the most mass left
+//! is solved again, and the top stage's engine cuts off when the energy predicted at the
+//! target is reached.
+//!
+//! The steering is the optimal one of a vacuum flight, found by shooting on its necessary
+//! conditions (Pontryagin; Bryson & Ho, *Applied Optimal Control*, §2.7; Lawden's primer
+//! vector): thrust along λ_v, with λ_v' = −λ_r and λ_r' = −G λ_v, G the gravity gradient.
+//! In uniform gravity G = 0, λ_v is linear in time and tan θ is linear in time: the
+//! linear-tangent law, which the Saturn IGM and the Shuttle's PEG approximate in closed
+//! form. Here it is solved by Newton's method on the [`predictor`]'s integration instead of
+//! closed forms, so it holds over several stages with coasts and in the planet's gravity.
+//!
+//! The unknowns are λ_v and λ_r now and the top stage's burn length (7); the equations,
+//! at cutoff (7):
+//! - |λ_v| = 1 now (the costates' scale is free);
+//! - height, radial velocity (the flight-path angle) and speed on the target;
+//! - the plane: an inclination, with the node free (λ·δx = 0 for a turn of the final state
+//!   about the planet's axis), or a plane fixed at lift-off (r·n and v·n);
+//! - the along-track position free (λ·δx = 0 for a turn of the final state about its own
+//!   orbit normal; over a plane, for a shift along the track).
+//!
+//! Between cycles the vehicle flies λ_v − λ_r (t − t_ref) from the cycle's solution.
+
+pub mod predictor;
+
+use crate::frames::Vector3;
+use nalgebra::{SMatrix, SVector};
+pub use predictor::{Arc, Model, Predicted};
+
+/// What the guided flight aims at, at the top stage's cutoff.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceTarget {
+    /// Height at cutoff, m: |r| less the reference radius on a round planet (as orbit
+    /// altitudes are), the height above a plane.
+    pub altitude_m: f64,
+    /// Inertial speed at cutoff, m/s.
+    pub speed_mps: f64,
+    /// Flight-path angle of the inertial velocity above the local horizontal, rad.
+    pub flight_path_rad: f64,
+    /// The plane of the trajectory at cutoff.
+    pub plane: TargetPlane,
+}
+
+/// The plane guidance steers into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TargetPlane {
+    /// An orbit of this inclination (rad), its node free: round planets.
+    Inclination {
+        /// Inclination, rad.
+        inclination_rad: f64,
+    },
+    /// The plane fixed in inertial space at lift-off that holds the launch site's vertical
+    /// and the launch azimuth.
+    Launch,
+}
+
+/// A closed-loop guidance phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedLoopLaw {
+    /// Time between guidance solutions, s.
+    pub cycle_s: f64,
+    /// Once the top stage's predicted time to cutoff is below this, s, the last solution is
+    /// flown to the cutoff without solving again.
+    pub hold_s: f64,
+    /// Longest RK4 step of the prediction, s.
+    pub predictor_step_s: f64,
+    /// The target.
+    pub target: GuidanceTarget,
+}
+
+/// How height and the vertical are measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Geometry {
+    /// A round planet: height |r| − R, up along r.
+    Round {
+        /// R, m.
+        reference_radius_m: f64,
+    },
+    /// A plane (the flat shape's frame, which does not turn): height r·up, up the plane's
+    /// normal (the flat frame's x axis, in ECI).
+    Flat {
+        /// The plane's up, unit, ECI.
+        up_eci: Vector3,
+    },
+}
+
+impl Geometry {
+    /// Height of `r_eci`, m.
+    pub fn height_m(&self, r_eci: &Vector3) -> f64 {
+        match *self {
+            Self::Round { reference_radius_m } => r_eci.norm() - reference_radius_m,
+            Self::Flat { up_eci } => r_eci.dot(&up_eci),
+        }
+    }
+
+    /// The unit up at `r_eci`.
+    pub fn up(&self, r_eci: &Vector3) -> Vector3 {
+        match *self {
+            Self::Round { .. } => r_eci.normalize(),
+            Self::Flat { up_eci } => up_eci,
+        }
+    }
+}
+
+/// A plane fixed in ECI: its unit normal and r·n on it, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedPlane {
+    /// Unit normal, ECI.
+    pub normal_eci: Vector3,
+    /// r·n of the plane's points, m.
+    pub offset_m: f64,
+}
+
+/// The law flown between cycles: thrust along λ_v − λ_r (t − t_ref), ECI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    /// The solution's time, s.
+    pub t_ref_s: f64,
+    /// λ_v at `t_ref_s`, ECI (unit).
+    pub lambda_v_eci: Vector3,
+    /// λ_r at `t_ref_s`, ECI, 1/s.
+    pub lambda_r_eci: Vector3,
+}
+
+impl Steering {
+    /// The unit thrust direction at `t_s`, ECI.
+    pub fn direction_eci(&self, t_s: f64) -> Vector3 {
+        (self.lambda_v_eci - self.lambda_r_eci * (t_s - self.t_ref_s)).normalize()
+    }
+}
+
+/// One guidance problem: from now, over the arcs ahead, to the target.
+#[derive(Debug, Clone)]
+pub struct Problem<'m> {
+    /// The prediction's model.
+    pub model: Model<'m>,
+    /// Height and vertical.
+    pub geometry: Geometry,
+    /// The target.
+    pub target: GuidanceTarget,
+    /// The launch plane ([`TargetPlane::Launch`]).
+    pub launch_plane: FixedPlane,
+    /// The arcs ahead; the last is the top stage's burn, whose length is an unknown.
+    pub arcs: Vec<Arc<'m>>,
+    /// The top stage's burn length its propellant allows, from the last arc's start, s.
+    pub last_available_s: f64,
+    /// Now, s.
+    pub now_s: f64,
+    /// Position now, ECI, m.
+    pub r_eci: Vector3,
+    /// Inertial velocity now, ECI, m/s.
+    pub v_eci: Vector3,
+    /// Mass now, kg.
+    pub mass_kg: f64,
+}
+
+/// A converged solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// The law to fly.
+    pub steering: Steering,
+    /// The top stage's cutoff, s (mission time).
+    pub cutoff_s: f64,
+    /// The predicted state at cutoff.
+    pub terminal: Predicted,
+    /// Specific mechanical energy at cutoff, v²/2 + V (the gravity model's potential), J/kg:
+    /// the engine cuts off when the flight reaches it.
+    pub terminal_energy_j_kg: f64,
+    /// Burn beyond what the propellant allows, s (0: within reach).
+    pub shortfall_s: f64,
+    /// The propellant that beyond-reach burn would take, kg.
+    pub shortfall_kg: f64,
+    /// Newton iterations.
+    pub iterations: u32,
+    /// Predictions flown.
+    pub predictions: u32,
+}
+
+/// Why guidance found no solution.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GuidanceError {
+    /// Newton's method did not converge.
+    #[error("no converged steering after {iterations} iterations: {worst}")]
+    NoConvergence {
+        /// Iterations taken.
+        iterations: u32,
+        /// The equation furthest from its tolerance, with its value.
+        worst: String,
+    },
+    /// The target needs more propellant than the top stage has by over half the mass left
+    /// at its depletion: too far out of reach for a shortfall to mean anything.
+    #[error("the target is out of reach: it needs {shortfall_kg:.1} kg of propellant more than the top stage has, over half the {burnout_mass_kg:.1} kg left at its depletion")]
+    BeyondVehicle {
+        /// The propellant lacking, kg.
+        shortfall_kg: f64,
+        /// The mass at the top stage's depletion, kg.
+        burnout_mass_kg: f64,
+    },
+    /// The flight ahead cannot be predicted.
+    #[error("{0}")]
+    Unsupported(String),
+}
+
+/// The solver's memory between cycles: the last Jacobian (scaled), for Broyden updates.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SolverMemory {
+    jacobian: Option<SMatrix<f64, 7, 7>>,
+}
+
+/// The unknowns: λ_v (3), λ_r (3), the last arc's length (s).
+pub type Unknowns = SVector<f64, 7>;
+
+/// The equations' tolerances, in their units (a solution has every |F_i| below its own).
+const TOLERANCE: [f64; 7] = [
+    1e-10, // |λ_v|² − 1
+    1e-2,  // height, m
+    1e-4,  // radial velocity, m/s
+    1e-4,  // speed, m/s
+    1e-9,  // ĥ·ẑ − cos i; or r·n − c, m (scaled below)
+    1e-9,  // node transversality (dimensionless); or v·n, m/s (scaled below)
+    1e-9,  // along-track transversality (dimensionless)
+];
+const NAMES: [&str; 7] = [
+    "|λ_v| − 1",
+    "height (m)",
+    "radial velocity (m/s)",
+    "speed (m/s)",
+    "plane",
+    "plane (transversality or v·n)",
+    "along-track transversality",
+];
+/// Most Newton iterations in one solve.
+const MAX_ITERATIONS: u32 = 40;
+
+impl Problem<'_> {
+    /// The start of the last arc (the top stage's burn), s.
+    fn last_start_s(&self) -> f64 {
+        self.arcs.last().map_or(self.now_s, |a| a.start_s)
+    }
+
+    /// Flies the unknowns `z`: the cutoff state.
+    fn predict(&self, z: &Unknowns) -> Predicted {
+        let start = Predicted {
+            r_eci: self.r_eci,
+            v_eci: self.v_eci,
+            mass_kg: self.mass_kg,
+            lambda_v_eci: Vector3::new(z[0], z[1], z[2]),
+            lambda_r_eci: Vector3::new(z[3], z[4], z[5]),
+        };
+        let last_end = self.last_start_s() + z[6].max(0.0);
+        self.model.fly(&start, self.now_s, &self.arcs, last_end)
+    }
+
+    /// The equations at `z`, each divided by its tolerance, and the cutoff state.
+    fn residuals(&self, z: &Unknowns) -> (SVector<f64, 7>, Predicted) {
+        let p = self.predict(z);
+        let t = &self.target;
+        let (r, v) = (p.r_eci, p.v_eci);
+        let up = self.geometry.up(&r);
+        let lv = Vector3::new(z[0], z[1], z[2]);
+        let (lr_f, lv_f) = (p.lambda_r_eci, p.lambda_v_eci);
+        let speed = v.norm();
+        // λ·δx over a variation of the final state, made dimensionless.
+        let t_scale = z[6].abs().max(10.0);
+        let transversality = |dr: Vector3, dv: Vector3| {
+            (lr_f.dot(&dr) + lv_f.dot(&dv))
+                / (lr_f.norm() * dr.norm() + lv_f.norm() * (dv.norm() + dr.norm() / t_scale))
+                    .max(1e-300)
+        };
+        let mut f = SVector::<f64, 7>::zeros();
+        f[0] = lv.norm_squared() - 1.0;
+        f[1] = self.geometry.height_m(&r) - t.altitude_m;
+        f[2] = v.dot(&up) - t.speed_mps * t.flight_path_rad.sin();
+        f[3] = speed - t.speed_mps;
+        let h = r.cross(&v);
+        match t.plane {
+            TargetPlane::Inclination { inclination_rad } => {
+                let z_axis = Vector3::z();
+                f[4] = h.z / h.norm() - inclination_rad.cos();
+                f[5] = transversality(z_axis.cross(&r), z_axis.cross(&v));
+            }
+            TargetPlane::Launch => {
+                let n = self.launch_plane.normal_eci;
+                // In metres and m/s, to the tolerances of height and speed.
+                f[4] = (r.dot(&n) - self.launch_plane.offset_m) * (TOLERANCE[4] / TOLERANCE[1]);
+                f[5] = v.dot(&n) * (TOLERANCE[5] / TOLERANCE[3]);
+            }
+        }
+        f[6] = match self.geometry {
+            Geometry::Round { .. } => {
+                let n = h.normalize();
+                transversality(n.cross(&r), n.cross(&v))
+            }
+            Geometry::Flat { .. } => {
+                let n = match t.plane {
+                    TargetPlane::Launch => self.launch_plane.normal_eci,
+                    TargetPlane::Inclination { .. } => h.normalize(),
+                };
+                transversality(up.cross(&n).normalize(), Vector3::zeros())
+            }
+        };
+        for i in 0..7 {
+            f[i] /= TOLERANCE[i];
+        }
+        (f, p)
+    }
+
+    /// A first guess without an earlier solution: thrust along the velocity still to be
+    /// gained (plus the gravity loss), λ_r = 0, the burn length from the rocket equation.
+    pub fn first_guess(&self, thrust_direction_eci: &Vector3) -> Unknowns {
+        let t = &self.target;
+        let up = self.geometry.up(&self.r_eci);
+        let n = match t.plane {
+            TargetPlane::Launch => self.launch_plane.normal_eci,
+            TargetPlane::Inclination { .. } => {
+                let h = self.r_eci.cross(&self.v_eci);
+                if h.norm() > 0.0 {
+                    h.normalize()
+                } else {
+                    self.launch_plane.normal_eci
+                }
+            }
+        };
+        let along = n.cross(&up).normalize();
+        let along = if along.dot(&self.v_eci) < 0.0 {
+            -along
+        } else {
+            along
+        };
+        let v_target =
+            t.speed_mps * (t.flight_path_rad.cos() * along + t.flight_path_rad.sin() * up);
+        let dv = v_target - self.v_eci;
+        let available = self.last_available_s.max(1.0);
+        let burn_s = match self.arcs.last().and_then(|a| a.burn) {
+            Some((p, ignition_s)) if self.arcs.len() == 1 => {
+                let tau = self.now_s - ignition_s;
+                let (f, mdot) = (p.thrust_n(tau, 0.0), p.mass_flow_kg_s(tau));
+                if f > 0.0 && mdot > 0.0 {
+                    let c = f / mdot;
+                    self.mass_kg / mdot * (1.0 - (-dv.norm() / c).exp())
+                } else {
+                    available
+                }
+            }
+            _ => 0.9 * available,
+        };
+        let g = self
+            .model
+            .gravity
+            .acceleration_ecef(&self.r_eci, &self.model.uniform_down_eci)
+            .map_or(0.0, |g| g.norm());
+        let aim = dv + up * (0.5 * g * burn_s);
+        let lv = if aim.norm() > 1e-6 {
+            aim.normalize()
+        } else {
+            thrust_direction_eci.normalize()
+        };
+        Unknowns::from_column_slice(&[lv.x, lv.y, lv.z, 0.0, 0.0, 0.0, burn_s])
+    }
+
+    /// Newton's method from `z0`, with the Jacobian of `memory` updated by Broyden's rule
+    /// while it serves and taken again by forward differences when it does not.
+    pub fn solve(
+        &self,
+        z0: &Unknowns,
+        memory: &mut SolverMemory,
+    ) -> Result<Solution, GuidanceError> {
+        let mut z = normalized(z0);
+        let (mut f, mut p) = self.residuals(&z);
+        let mut predictions = 1_u32;
+        let mut jacobian = memory.jacobian;
+        let mut fresh = false;
+        let mut iterations = 0_u32;
+        while f.amax() > 1.0 {
+            if iterations >= MAX_ITERATIONS {
+                return Err(self.no_convergence(iterations, &f));
+            }
+            iterations += 1;
+            let j = match jacobian {
+                Some(j) => j,
+                None => {
+                    let j = self.jacobian(&z, &f);
+                    predictions += 7;
+                    fresh = true;
+                    j
+                }
+            };
+            let Some(step) = j.lu().solve(&(-f)) else {
+                if fresh {
+                    return Err(self.no_convergence(iterations, &f));
+                }
+                jacobian = None;
+                continue;
+            };
+            // A step turns the thrust by at most ~0.3 rad and changes the burn by at most a
+            // quarter (Newton's full step from a rough guess can jump to the branch that
+            // flies the other way), then backtracks on Σ F_i².
+            let turn = Vector3::new(step[0], step[1], step[2]).norm();
+            let stretch = step[6].abs() / z[6].abs().max(10.0);
+            let merit = f.norm_squared();
+            let mut alpha = (0.3 / turn).min(0.25 / stretch).min(1.0);
+            let mut accepted = None;
+            for _ in 0..12 {
+                let trial = normalized(&(z + alpha * step));
+                let (ft, pt) = self.residuals(&trial);
+                predictions += 1;
+                if ft.norm_squared() < merit {
+                    accepted = Some((trial, ft, pt));
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            let Some((trial, ft, pt)) = accepted else {
+                if fresh {
+                    return Err(self.no_convergence(iterations, &f));
+                }
+                jacobian = None;
+                continue;
+            };
+            // Broyden's update of the Jacobian along the step taken.
+            let dz = trial - z;
+            let df = ft - f;
+            let mut j = j;
+            let dz2 = dz.norm_squared();
+            if dz2 > 0.0 {
+                j += (df - j * dz) * dz.transpose() / dz2;
+            }
+            jacobian = Some(j);
+            fresh = false;
+            (z, f, p) = (trial, ft, pt);
+        }
+        memory.jacobian = jacobian;
+        let lv = Vector3::new(z[0], z[1], z[2]);
+        let cutoff_s = self.last_start_s() + z[6];
+        let height = self.geometry.height_m(&p.r_eci);
+        let potential = self.model.gravity.potential_j_kg(&p.r_eci, height);
+        let shortfall_s = (z[6] - self.last_available_s).max(0.0);
+        let shortfall_kg = match self.arcs.last().and_then(|a| a.burn) {
+            Some((prop, ignition_s)) if shortfall_s > 0.0 => {
+                let at = self.last_start_s() + self.last_available_s - ignition_s;
+                prop.mass_flow_kg_s(at) * shortfall_s
+            }
+            _ => 0.0,
+        };
+        // A burn beyond the propellant is the top stage's thrust held on: past half the
+        // mass left at depletion, the shortfall is no longer a measure of anything.
+        let burnout_mass_kg = p.mass_kg + shortfall_kg;
+        if shortfall_kg > 0.5 * burnout_mass_kg {
+            return Err(GuidanceError::BeyondVehicle {
+                shortfall_kg,
+                burnout_mass_kg,
+            });
+        }
+        Ok(Solution {
+            steering: Steering {
+                t_ref_s: self.now_s,
+                lambda_v_eci: lv / lv.norm(),
+                lambda_r_eci: Vector3::new(z[3], z[4], z[5]) / lv.norm(),
+            },
+            cutoff_s,
+            terminal: p,
+            terminal_energy_j_kg: 0.5 * p.v_eci.norm_squared() + potential,
+            shortfall_s,
+            shortfall_kg,
+            iterations,
+            predictions,
+        })
+    }
+
+    /// The scaled Jacobian by forward differences at `z` (where the residuals are `f`).
+    fn jacobian(&self, z: &Unknowns, f: &SVector<f64, 7>) -> SMatrix<f64, 7, 7> {
+        let t_scale = z[6].abs().max(10.0);
+        let mut j = SMatrix::<f64, 7, 7>::zeros();
+        for k in 0..7 {
+            let h = match k {
+                0..=2 => 1e-7,
+                3..=5 => 1e-7 / t_scale,
+                _ => 1e-6 * t_scale,
+            };
+            let mut zk = *z;
+            zk[k] += h;
+            let (fk, _) = self.residuals(&zk);
+            j.set_column(k, &((fk - f) / h));
+        }
+        j
+    }
+
+    fn no_convergence(&self, iterations: u32, f: &SVector<f64, 7>) -> GuidanceError {
+        let i = f.iamax();
+        GuidanceError::NoConvergence {
+            iterations,
+            worst: format!("{} is {:.3e}", NAMES[i], f[i] * TOLERANCE[i]),
+        }
+    }
+}
+
+/// `z` with |λ_v| = 1 (λ_v and λ_r divided by |λ_v|: the same steering, since only their
+/// ratio steers) and a burn of positive length.
+fn normalized(z: &Unknowns) -> Unknowns {
+    let n = Vector3::new(z[0], z[1], z[2]).norm();
+    let mut out = *z;
+    if n > 0.0 {
+        for k in 0..6 {
+            out[k] /= n;
+        }
+    }
+    out[6] = out[6].max(1e-3);
+    out
+}
+
+/// What closed-loop guidance did in a flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuidanceReport {
+    /// The guided steering phase, from 1.
+    pub phase: usize,
+    /// Cycles that found a solution.
+    pub cycles: u32,
+    /// Cycles that found none (the previous solution was flown on).
+    pub failed_cycles: u32,
+    /// Predictions flown in all.
+    pub predictions: u64,
+    /// The last solution.
+    pub last: Option<Solution>,
+    /// Whether the top stage cut off on the target's energy (false: its propellant ran out
+    /// first, or the flight ended before).
+    pub cut_off_on_target: bool,
+}
+
+impl GuidanceReport {
+    /// The propellant the last solution lacked to reach the target, kg (0: within reach).
+    pub fn shortfall_kg(&self) -> f64 {
+        self.last.map_or(0.0, |s| s.shortfall_kg)
+    }
+}
