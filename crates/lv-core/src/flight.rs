@@ -541,6 +541,9 @@ struct ClosedLoopRun {
 }
 
 /// Cycles running without a solution after which a guided flight stops.
+/// A solid top stage's held solution counts as within reach when it lacks at most this
+/// much burn, s.
+const SOLID_REACH_TOLERANCE_S: f64 = 1e-3;
 const MAX_FAILED_GUIDANCE_CYCLES: u32 = 5;
 
 /// Longest step the adaptive method may take, s.
@@ -1595,7 +1598,7 @@ impl<'m> Simulation<'m> {
     /// (or hold it to the cutoff); without a solution fly the last one on, and stop the
     /// flight (`guidance_failed`) at the first cycle or after several failing running.
     fn guidance_cycle(&mut self) {
-        use crate::closed_loop::{Geometry, Model, Problem, Unknowns};
+        use crate::closed_loop::{Geometry, Model, Problem, TopStageEnd, Unknowns};
         let Some(run) = self.closed_loop.clone() else {
             return;
         };
@@ -1626,6 +1629,10 @@ impl<'m> Simulation<'m> {
             };
             let last = arcs.last().expect("arcs_ahead ends on the top stage");
             let last_available_s = last.end_s - last.start_s;
+            let top_end = match last.burn.and_then(|(p, _)| p.solid()) {
+                Some(_) => TopStageEnd::Depletion,
+                None => TopStageEnd::Cutoff,
+            };
             let mut problem = Problem {
                 model: Model {
                     gravity: &mission.gravity,
@@ -1636,6 +1643,7 @@ impl<'m> Simulation<'m> {
                 launch_plane: self.guidance.launch_plane(),
                 arcs: Vec::new(),
                 last_available_s,
+                top_end,
                 now_s: self.t_s,
                 r_eci,
                 v_eci,
@@ -1695,7 +1703,17 @@ impl<'m> Simulation<'m> {
                 run.memory = memory;
                 run.last = Some(solution);
                 run.failures_running = 0;
-                if holding {
+                let solid_top = self
+                    .active
+                    .is_some_and(|k| self.mission.vehicle.stages[k].propulsion.solid().is_some());
+                if holding && solid_top {
+                    // A solid motor burns out where it will: the last solution is flown to
+                    // it, on target if that solution is within reach (to a millisecond of
+                    // burn: at the optimum, the edge of reach, it may lack a few grams).
+                    if let Some(r) = self.guidance_report.as_mut() {
+                        r.cut_off_on_target = solution.shortfall_s <= SOLID_REACH_TOLERANCE_S;
+                    }
+                } else if holding {
                     run.cutoff_energy_j_kg = Some(solution.terminal_energy_j_kg);
                     let alt = self.context_altitude_m();
                     if self.mechanical_energy_j_kg(&self.x, alt) >= solution.terminal_energy_j_kg {

@@ -26,7 +26,7 @@ pub mod predictor;
 
 use crate::frames::Vector3;
 use nalgebra::{SMatrix, SVector};
-pub use predictor::{Arc, Model, Predicted};
+pub use predictor::{beyond_propellant_kg, Arc, Model, Predicted};
 
 /// What the guided flight aims at, at the top stage's cutoff.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,6 +145,8 @@ pub struct Problem<'m> {
     pub arcs: Vec<Arc<'m>>,
     /// The top stage's burn length its propellant allows, from the last arc's start, s.
     pub last_available_s: f64,
+    /// How the top stage's burn ends.
+    pub top_end: TopStageEnd,
     /// Now, s.
     pub now_s: f64,
     /// Position now, ECI, m.
@@ -153,6 +155,34 @@ pub struct Problem<'m> {
     pub v_eci: Vector3,
     /// Mass now, kg.
     pub mass_kg: f64,
+}
+
+/// How the top stage's burn ends, which sets the last unknown's equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TopStageEnd {
+    /// Its engine cuts off where guidance says (a liquid stage): the burn length is free
+    /// and the along-track transversality makes the steering optimal.
+    Cutoff,
+    /// It burns to depletion (a solid motor): within reach, the burn length is what the
+    /// propellant gives and the steering reaches the target without the along-track
+    /// transversality (the energy to spare is spent by steering off the optimum); out of
+    /// reach, the optimal law is flown and the burn it lacks is the shortfall.
+    Depletion,
+}
+
+/// Which set of equations a Newton solve works on: the last equation is the along-track
+/// transversality (free burn) or the burn length fixed at this many seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Equations {
+    Optimal,
+    Burn(f64),
+}
+
+/// The work of one guidance solve, over all its Newton solves.
+#[derive(Debug, Clone, Copy, Default)]
+struct Tally {
+    iterations: u32,
+    predictions: u32,
 }
 
 /// A converged solution.
@@ -202,10 +232,12 @@ pub enum GuidanceError {
     Unsupported(String),
 }
 
-/// The solver's memory between cycles: the last Jacobian (scaled), for Broyden updates.
+/// The solver's memory between cycles: the last Jacobian (scaled), for Broyden updates,
+/// and whether it was of a burn fixed at depletion.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SolverMemory {
     jacobian: Option<SMatrix<f64, 7, 7>>,
+    depletion: bool,
 }
 
 /// The unknowns: λ_v (3), λ_r (3), the last arc's length (s).
@@ -230,8 +262,13 @@ const NAMES: [&str; 7] = [
     "plane (transversality or v·n)",
     "along-track transversality",
 ];
+/// The tolerance of a fixed burn length, s.
+const BURN_TOLERANCE_S: f64 = 1e-6;
 /// Most Newton iterations in one solve.
 const MAX_ITERATIONS: u32 = 40;
+/// Starts off the fold of a solid top stage's burn to depletion, as turns of the thrust (rad)
+/// per square root of the fraction of the burn to spare.
+const FOLD_STEPS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
 
 impl Problem<'_> {
     /// The start of the last arc (the top stage's burn), s.
@@ -253,7 +290,7 @@ impl Problem<'_> {
     }
 
     /// The equations at `z`, each divided by its tolerance, and the cutoff state.
-    fn residuals(&self, z: &Unknowns) -> (SVector<f64, 7>, Predicted) {
+    fn residuals(&self, z: &Unknowns, eq: Equations) -> (SVector<f64, 7>, Predicted) {
         let p = self.predict(z);
         let t = &self.target;
         let (r, v) = (p.r_eci, p.v_eci);
@@ -287,12 +324,13 @@ impl Problem<'_> {
                 f[5] = v.dot(&n) * (TOLERANCE[5] / TOLERANCE[3]);
             }
         }
-        f[6] = match self.geometry {
-            Geometry::Round { .. } => {
+        f[6] = match (eq, self.geometry) {
+            (Equations::Burn(burn_s), _) => (z[6] - burn_s) * (TOLERANCE[6] / BURN_TOLERANCE_S),
+            (Equations::Optimal, Geometry::Round { .. }) => {
                 let n = h.normalize();
                 transversality(n.cross(&r), n.cross(&v))
             }
-            Geometry::Flat { .. } => {
+            (Equations::Optimal, Geometry::Flat { .. }) => {
                 let n = match t.plane {
                     TargetPlane::Launch => self.launch_plane.normal_eci,
                     TargetPlane::Inclination { .. } => h.normalize(),
@@ -359,16 +397,102 @@ impl Problem<'_> {
         Unknowns::from_column_slice(&[lv.x, lv.y, lv.z, 0.0, 0.0, 0.0, burn_s])
     }
 
-    /// Newton's method from `z0`, with the Jacobian of `memory` updated by Broyden's rule
-    /// while it serves and taken again by forward differences when it does not.
+    /// The steering from `z0` (a guess or the last cycle's solution), with the solver's
+    /// `memory` from the last cycle.
     pub fn solve(
         &self,
         z0: &Unknowns,
         memory: &mut SolverMemory,
     ) -> Result<Solution, GuidanceError> {
+        let mut tally = Tally::default();
+        let (z, p) = match self.top_end {
+            TopStageEnd::Cutoff => self.newton(z0, memory, Equations::Optimal, &mut tally)?,
+            TopStageEnd::Depletion => self.solve_to_depletion(z0, memory, &mut tally)?,
+        };
+        self.finish(&z, &p, tally)
+    }
+
+    /// A solid top stage: the last cycle's branch first (at depletion, within reach);
+    /// otherwise the optimal burn, and if it is shorter than the propellant's, on from it
+    /// to the burn at depletion through intermediate burn lengths.
+    fn solve_to_depletion(
+        &self,
+        z0: &Unknowns,
+        memory: &mut SolverMemory,
+        tally: &mut Tally,
+    ) -> Result<(Unknowns, Predicted), GuidanceError> {
+        let available_s = self.last_available_s;
+        if memory.depletion {
+            if let Ok(done) = self.newton(z0, memory, Equations::Burn(available_s), tally) {
+                return Ok(done);
+            }
+        }
+        *memory = SolverMemory::default();
+        let (z, p) = self.newton(z0, memory, Equations::Optimal, tally)?;
+        if z[6] >= available_s {
+            return Ok((z, p));
+        }
+        // Within reach with energy to spare, which steering off the optimum spends. The
+        // optimum is where the target is on the edge of what a burn of its length reaches,
+        // so there the equations of the longer burn are singular (a fold: the steering
+        // needed moves as the square root of the energy to spare). Newton starts off it,
+        // along the singular direction, at either side.
+        let surplus_s = available_s - z[6];
+        let eq = Equations::Burn(available_s);
+        let mut start = z;
+        start[6] = available_s;
+        let mut fresh = SolverMemory::default();
+        let mut last_error = match self.newton(&start, &mut fresh, eq, tally) {
+            Ok(done) => {
+                *memory = SolverMemory {
+                    depletion: true,
+                    ..fresh
+                };
+                return Ok(done);
+            }
+            Err(e) => e,
+        };
+        let (f0, _) = self.residuals(&start, eq);
+        let j = self.jacobian(&start, &f0, eq);
+        tally.predictions += 8;
+        let svd = j.svd(false, true);
+        let v_t = svd.v_t.expect("asked for V^T");
+        let k = svd.singular_values.imin();
+        let mut d: Unknowns = v_t.row(k).transpose();
+        d[6] = 0.0;
+        let d = d / Vector3::new(d[0], d[1], d[2]).norm().max(1e-12);
+        let reach = (surplus_s / available_s).sqrt();
+        for size in FOLD_STEPS {
+            for side in [1.0, -1.0] {
+                let mut fresh = SolverMemory::default();
+                match self.newton(&(start + side * size * reach * d), &mut fresh, eq, tally) {
+                    Ok(done) => {
+                        *memory = SolverMemory {
+                            depletion: true,
+                            ..fresh
+                        };
+                        return Ok(done);
+                    }
+                    Err(e) => last_error = e,
+                }
+            }
+        }
+        Err(last_error)
+    }
+
+    /// Newton's method from `z0` on `eq`, with the Jacobian of `memory` updated by
+    /// Broyden's rule while it serves and taken again by forward differences when it does
+    /// not: the unknowns and the cutoff state.
+    fn newton(
+        &self,
+        z0: &Unknowns,
+        memory: &mut SolverMemory,
+        eq: Equations,
+        tally: &mut Tally,
+    ) -> Result<(Unknowns, Predicted), GuidanceError> {
         let mut z = normalized(z0);
-        let (mut f, mut p) = self.residuals(&z);
-        let mut predictions = 1_u32;
+        let (mut f, mut p) = self.residuals(&z, eq);
+        tally.predictions += 1;
         let mut jacobian = memory.jacobian;
         let mut fresh = false;
         let mut iterations = 0_u32;
@@ -377,11 +501,12 @@ impl Problem<'_> {
                 return Err(self.no_convergence(iterations, &f));
             }
             iterations += 1;
+            tally.iterations += 1;
             let j = match jacobian {
                 Some(j) => j,
                 None => {
-                    let j = self.jacobian(&z, &f);
-                    predictions += 7;
+                    let j = self.jacobian(&z, &f, eq);
+                    tally.predictions += 7;
                     fresh = true;
                     j
                 }
@@ -403,8 +528,8 @@ impl Problem<'_> {
             let mut accepted = None;
             for _ in 0..12 {
                 let trial = normalized(&(z + alpha * step));
-                let (ft, pt) = self.residuals(&trial);
-                predictions += 1;
+                let (ft, pt) = self.residuals(&trial, eq);
+                tally.predictions += 1;
                 if ft.norm_squared() < merit {
                     accepted = Some((trial, ft, pt));
                     break;
@@ -431,20 +556,23 @@ impl Problem<'_> {
             (z, f, p) = (trial, ft, pt);
         }
         memory.jacobian = jacobian;
+        Ok((z, p))
+    }
+
+    /// The solution at the converged `z` (its cutoff state `p`) after the work in `tally`.
+    fn finish(&self, z: &Unknowns, p: &Predicted, tally: Tally) -> Result<Solution, GuidanceError> {
         let lv = Vector3::new(z[0], z[1], z[2]);
         let cutoff_s = self.last_start_s() + z[6];
         let height = self.geometry.height_m(&p.r_eci);
         let potential = self.model.gravity.potential_j_kg(&p.r_eci, height);
         let shortfall_s = (z[6] - self.last_available_s).max(0.0);
-        let shortfall_kg = match self.arcs.last().and_then(|a| a.burn) {
-            Some((prop, ignition_s)) if shortfall_s > 0.0 => {
-                let at = self.last_start_s() + self.last_available_s - ignition_s;
-                prop.mass_flow_kg_s(at) * shortfall_s
-            }
-            _ => 0.0,
-        };
-        // A burn beyond the propellant is the top stage's thrust held on: past half the
-        // mass left at depletion, the shortfall is no longer a measure of anything.
+        let shortfall_kg = self
+            .arcs
+            .last()
+            .map_or(0.0, |last| beyond_propellant_kg(last, z[6]));
+        // A burn beyond the propellant is the top stage's rates held on (or a solid's curve
+        // stretched): past half the mass left at depletion, the shortfall is no longer a
+        // measure of anything.
         let burnout_mass_kg = p.mass_kg + shortfall_kg;
         if shortfall_kg > 0.5 * burnout_mass_kg {
             return Err(GuidanceError::BeyondVehicle {
@@ -459,17 +587,17 @@ impl Problem<'_> {
                 lambda_r_eci: Vector3::new(z[3], z[4], z[5]) / lv.norm(),
             },
             cutoff_s,
-            terminal: p,
+            terminal: *p,
             terminal_energy_j_kg: 0.5 * p.v_eci.norm_squared() + potential,
             shortfall_s,
             shortfall_kg,
-            iterations,
-            predictions,
+            iterations: tally.iterations,
+            predictions: tally.predictions,
         })
     }
 
     /// The scaled Jacobian by forward differences at `z` (where the residuals are `f`).
-    fn jacobian(&self, z: &Unknowns, f: &SVector<f64, 7>) -> SMatrix<f64, 7, 7> {
+    fn jacobian(&self, z: &Unknowns, f: &SVector<f64, 7>, eq: Equations) -> SMatrix<f64, 7, 7> {
         let t_scale = z[6].abs().max(10.0);
         let mut j = SMatrix::<f64, 7, 7>::zeros();
         for k in 0..7 {
@@ -480,7 +608,7 @@ impl Problem<'_> {
             };
             let mut zk = *z;
             zk[k] += h;
-            let (fk, _) = self.residuals(&zk);
+            let (fk, _) = self.residuals(&zk, eq);
             j.set_column(k, &((fk - f) / h));
         }
         j

@@ -7,6 +7,12 @@
 //! The gravity models are symmetric about the planet's axis (point mass, J2) or act along
 //! a fixed down (uniform, over a plane that does not turn), so the ECEF formulas hold in
 //! ECI axes as they are: the prediction needs no rotation.
+//!
+//! The last arc (the top stage's burn) may be flown longer than its propellant allows,
+//! which is how a shortfall is measured: a liquid stage's thrust and mass flow are held on
+//! past its depletion; a solid motor's thrust curve is stretched in time over the arc (the
+//! same levels over a longer burn, so that the end state is smooth in the burn length, and
+//! exactly the motor at its own length).
 
 use crate::environment::GravityModel;
 use crate::frames::Vector3;
@@ -44,9 +50,102 @@ pub struct Predicted {
 
 type State = [f64; 13];
 
-/// A burn: the propulsion, its ignition time (s) and the time since ignition after which its
-/// thrust and mass flow are held, s.
-type Burn<'a> = (&'a Propulsion, f64, f64);
+/// A burn as the prediction flies it.
+#[derive(Debug, Clone, Copy)]
+struct Burn<'a> {
+    propulsion: &'a Propulsion,
+    ignition_s: f64,
+    clock: MotorClock,
+}
+
+/// How the motor's own time (since ignition) follows the prediction's time.
+#[derive(Debug, Clone, Copy)]
+enum MotorClock {
+    /// As flown.
+    Real,
+    /// As flown up to `after_s` since ignition, the rates then held on.
+    HeldAfter { after_s: f64 },
+    /// From `tau0_s` since ignition at `t0_s`, running at `rate` (s of motor time per s).
+    Stretched { t0_s: f64, tau0_s: f64, rate: f64 },
+}
+
+impl Burn<'_> {
+    /// Thrust (vacuum, N) and mass flow (kg/s) at `t_s`.
+    fn rates(&self, t_s: f64) -> (f64, f64) {
+        let tau = match self.clock {
+            MotorClock::Real => t_s - self.ignition_s,
+            MotorClock::HeldAfter { after_s } => (t_s - self.ignition_s).min(after_s),
+            MotorClock::Stretched { t0_s, tau0_s, rate } => tau0_s + (t_s - t0_s) * rate,
+        };
+        let p = self.propulsion;
+        (p.thrust_n(tau, 0.0), p.mass_flow_kg_s(tau))
+    }
+}
+
+/// The pieces of an arc from `t_s` to `end_s` (s) with their RK4 steps, `steps` in all:
+/// a solid motor's burn is cut at the corners of its thrust curve, so that no step straddles
+/// one, and its steps are shared in proportion to the motor time of each piece (which a
+/// stretched burn keeps whatever its length, so that the end state stays smooth in it).
+fn segments(burn: Option<Burn>, t_s: f64, end_s: f64, steps: usize) -> Vec<(f64, usize)> {
+    let whole = vec![(end_s, steps)];
+    let Some(b) = burn.filter(|b| b.propulsion.solid().is_some()) else {
+        return whole;
+    };
+    // Motor time τ = τ0 + (t − t0)·rate, and back.
+    let (t0, tau0, rate) = match b.clock {
+        MotorClock::Stretched { t0_s, tau0_s, rate } => (t0_s, tau0_s, rate),
+        MotorClock::Real | MotorClock::HeldAfter { .. } => (b.ignition_s, 0.0, 1.0),
+    };
+    let tau_of = |t: f64| tau0 + (t - t0) * rate;
+    let t_of = |tau: f64| t0 + (tau - tau0) / rate;
+    let (tau_start, tau_end) = (tau_of(t_s), tau_of(end_s));
+    if tau_end <= tau_start {
+        return whole;
+    }
+    let mut corners = Vec::new();
+    let mut tau = tau_start;
+    loop {
+        let next = b.propulsion.next_corner_s(0.0, tau);
+        if next >= tau_end {
+            break;
+        }
+        corners.push(next);
+        tau = next;
+    }
+    corners.push(tau_end);
+    let mut from = tau_start;
+    corners
+        .into_iter()
+        .map(|tau_k| {
+            let share = (tau_k - from) / (tau_end - tau_start);
+            from = tau_k;
+            let n = ((steps as f64 * share).round() as usize).max(1);
+            (if tau_k == tau_end { end_s } else { t_of(tau_k) }, n)
+        })
+        .collect()
+}
+
+/// The propellant (kg) a top-stage burn of `burn_s` from the last arc's start takes beyond
+/// what its propellant allows (0 within it).
+pub fn beyond_propellant_kg(last: &Arc, burn_s: f64) -> f64 {
+    let Some((p, ignition_s)) = last.burn else {
+        return 0.0;
+    };
+    let available_s = last.end_s - last.start_s;
+    let beyond_s = burn_s - available_s;
+    if beyond_s <= 0.0 {
+        return 0.0;
+    }
+    match p.solid() {
+        // Stretched: the rest of the propellant in proportion.
+        Some(_) => {
+            let left = p.propellant_mass_kg() - p.propellant_burned_kg(last.start_s - ignition_s);
+            left * beyond_s / available_s.max(1e-9)
+        }
+        // Held on at the mass flow of its depletion.
+        None => p.mass_flow_kg_s(last.end_s - ignition_s - 1e-6) * beyond_s,
+    }
+}
 
 fn pack(p: &Predicted) -> State {
     let mut y = [0.0; 13];
@@ -78,9 +177,6 @@ pub struct Model<'m> {
 }
 
 impl Model<'_> {
-    /// `burn`: the propulsion, its ignition time and the latest time since ignition whose
-    /// thrust and mass flow are flown (held after it: the top stage's burn beyond its
-    /// propellant, when the target needs more than it has).
     fn derivative(&self, t_s: f64, y: &State, burn: Option<Burn>) -> State {
         let r = Vector3::new(y[0], y[1], y[2]);
         let lv = Vector3::new(y[7], y[8], y[9]);
@@ -89,13 +185,7 @@ impl Model<'_> {
             .gravity
             .acceleration_ecef(&r, &self.uniform_down_eci)
             .unwrap_or_else(|_| Vector3::zeros());
-        let (thrust_n, mdot) = match burn {
-            Some((p, ignition_s, held_after_s)) => {
-                let tau = (t_s - ignition_s).min(held_after_s);
-                (p.thrust_n(tau, 0.0), p.mass_flow_kg_s(tau))
-            }
-            None => (0.0, 0.0),
-        };
+        let (thrust_n, mdot) = burn.map_or((0.0, 0.0), |b| b.rates(t_s));
         let n = lv.norm();
         let a = if thrust_n > 0.0 && n > 0.0 {
             // A mass run below zero (a burn far beyond the propellant) is held at 1 kg.
@@ -155,23 +245,43 @@ impl Model<'_> {
                 arc.end_s
             };
             let steps = arc.steps.max(1);
-            let h = (end - t) / steps as f64;
-            if h <= 0.0 {
+            if end <= t {
                 t = end;
                 continue;
             }
-            // The top stage's thrust is held past its planned end (1 µs before it).
-            let burn = arc.burn.map(|(p, ignition_s)| {
-                let held = if i + 1 == arcs.len() {
-                    arc.end_s - ignition_s - 1e-6
+            // The top stage's burn to `end` instead of its planned end: a liquid stage's
+            // rates held from 1 µs before it, a solid motor's curve stretched over it.
+            let burn = arc.burn.map(|(propulsion, ignition_s)| {
+                let clock = if i + 1 < arcs.len() {
+                    MotorClock::Real
+                } else if propulsion.solid().is_some() {
+                    let (tau0_s, tau_end_s) = (t - ignition_s, arc.end_s - ignition_s);
+                    MotorClock::Stretched {
+                        t0_s: t,
+                        tau0_s,
+                        rate: (tau_end_s - tau0_s) / (end - t),
+                    }
                 } else {
-                    f64::INFINITY
+                    MotorClock::HeldAfter {
+                        after_s: arc.end_s - ignition_s - 1e-6,
+                    }
                 };
-                (p, ignition_s, held)
+                Burn {
+                    propulsion,
+                    ignition_s,
+                    clock,
+                }
             });
-            for j in 0..steps {
-                y = self.rk4(t, h, &y, burn);
-                t = if j + 1 == steps { end } else { t + h };
+            for (segment_end, segment_steps) in segments(burn, t, end, steps) {
+                let h = (segment_end - t) / segment_steps as f64;
+                for j in 0..segment_steps {
+                    y = self.rk4(t, h, &y, burn);
+                    t = if j + 1 == segment_steps {
+                        segment_end
+                    } else {
+                        t + h
+                    };
+                }
             }
         }
         unpack(&y)

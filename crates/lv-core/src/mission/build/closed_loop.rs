@@ -48,11 +48,11 @@ pub(super) fn build_closed_loop(
     )?;
     let n = ctx.vehicle.stages.len();
     let top = &ctx.vehicle.stages[n - 1];
-    if top.propulsion.liquid().is_none() {
+    if top.propulsion.nominal_burn_time_s().is_none() {
         return Err(ck.err(
             key,
             format!(
-                "closed-loop guidance cuts off the top stage's engine, but stage {n} ({}) is not liquid (guidance of a solid top stage is not built yet)",
+                "closed-loop guidance steers the top stage's burn, but stage {n} ({}) has no motor",
                 top.name
             ),
         ));
