@@ -1484,6 +1484,11 @@ impl<'m> Simulation<'m> {
     /// Enters steering phase `i`; a pitch program of a phase keyed to an event counts its
     /// times from now.
     fn start_steering(&mut self, i: usize) {
+        // Closed-loop guidance steers to the top stage's burnout: a phase due while it
+        // guides is not flown.
+        if self.closed_loop.is_some() {
+            return;
+        }
         // The attitude flown now: the 6DOF state's, or in 3DOF the law's command (the
         // 3DOF state carries no attitude of its own).
         let q = crate::dynamics::derivative(&self.context(), self.t_s, &self.x).map_or(

@@ -166,6 +166,7 @@ pub fn invalid(case: &Case, reason: String) -> CaseRecord {
         reason,
         insertion: None,
         loads: None,
+        guidance_shortfall_kg: None,
         target: None,
         impacts: Vec::new(),
     }

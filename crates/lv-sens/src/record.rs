@@ -221,6 +221,9 @@ pub struct CaseRecord {
     pub insertion: Option<InsertionRecord>,
     /// The flight's largest loads (`None` when it could not fly).
     pub loads: Option<Loads>,
+    /// The propellant closed-loop guidance's last solution lacked to reach its target, kg
+    /// (0 within reach; `None` for a flight without closed-loop guidance).
+    pub guidance_shortfall_kg: Option<f64>,
     /// Target orbit and injection accuracy limits, for `within_limits`.
     pub target: Option<Target>,
     /// Where each droppable body came down, in the study's body order
@@ -400,6 +403,7 @@ impl CaseRecord {
             reason,
             insertion: InsertionRecord::from_flight(f),
             loads: Some(Loads::of(f)),
+            guidance_shortfall_kg: f.guidance.as_ref().map(|g| g.shortfall_kg()),
             target,
             impacts: Vec::new(),
         }
@@ -477,6 +481,13 @@ impl DeltaCells {
     }
 }
 
+/// The closed-loop guidance column: the propellant its last solution lacked to reach the
+/// target, kg (0 within reach; empty for a flight without closed-loop guidance).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GuidanceCell {
+    guidance_shortfall_kg: Num,
+}
+
 /// The last column of both files: why a case failed (empty when it did not).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReasonCell {
@@ -484,9 +495,15 @@ pub struct ReasonCell {
 }
 
 /// The columns both files end with: the insertion, the deltas from the nominal, the
-/// verdict, the loads and the reason.
+/// verdict, the loads, guidance's shortfall and the reason.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ResultCells(InsertionCells, DeltaCells, LoadCells, ReasonCell);
+pub struct ResultCells(
+    InsertionCells,
+    DeltaCells,
+    LoadCells,
+    GuidanceCell,
+    ReasonCell,
+);
 
 impl ResultCells {
     /// The cells of `r`, compared with `nominal`.
@@ -495,6 +512,9 @@ impl ResultCells {
             InsertionCells::of(r.insertion.as_ref()),
             DeltaCells::of(nominal.and_then(|n| deltas(r, n))),
             LoadCells::of(r.loads.as_ref()),
+            GuidanceCell {
+                guidance_shortfall_kg: Num(r.guidance_shortfall_kg.unwrap_or(f64::NAN)),
+            },
             ReasonCell {
                 reason: r.reason.clone(),
             },
@@ -507,6 +527,9 @@ impl ResultCells {
             InsertionCells::of(None),
             DeltaCells::of(None),
             LoadCells::of(None),
+            GuidanceCell {
+                guidance_shortfall_kg: Num(f64::NAN),
+            },
             ReasonCell {
                 reason: String::new(),
             },
@@ -557,6 +580,7 @@ pub fn sweep_columns(bodies: &[String]) -> Vec<String> {
         reason: String::new(),
         insertion: None,
         loads: None,
+        guidance_shortfall_kg: None,
         target: None,
         impacts: Vec::new(),
     };
@@ -658,6 +682,7 @@ mod tests {
                 ..nominal
             }),
             loads: None,
+            guidance_shortfall_kg: None,
             target: Some(target),
             impacts: Vec::new(),
         };
@@ -694,7 +719,7 @@ mod tests {
             "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,\
              v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,\
              apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,\
-             within_limits,max_qbar_pa,max_qalpha_pa_deg,max_qalpha_t_s,reason"
+             within_limits,max_qbar_pa,max_qalpha_pa_deg,max_qalpha_t_s,guidance_shortfall_kg,reason"
         );
         // Distinct values: each cell must sit under its own column.
         let i = InsertionRecord {
@@ -760,6 +785,7 @@ mod tests {
             reason: reason.into(),
             insertion: None,
             loads: None,
+            guidance_shortfall_kg: None,
             target: None,
             impacts: Vec::new(),
         };
@@ -773,7 +799,9 @@ mod tests {
         assert_eq!(cells[19], "false");
         // A case that did not fly has no loads.
         assert_eq!(&cells[20..23], ["", "", ""]);
-        assert_eq!(cells[23], reason);
+        // Nor guidance.
+        assert_eq!(cells[23], "");
+        assert_eq!(cells[24], reason);
     }
 
     #[test]
