@@ -492,21 +492,9 @@ fn print_summary(out: &mut dyn Write, rows: &[SweepRow], path: &Path) -> io::Res
                 }
             }
         }
-        // The contiguous sub-range around a zero change that stays within the limits.
-        within.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let centre = within.iter().position(|w| w.0 >= 0.0).unwrap_or(0);
-        let range = if within.get(centre).is_some_and(|w| w.1) {
-            let mut lo = centre;
-            while lo > 0 && within[lo - 1].1 {
-                lo -= 1;
-            }
-            let mut hi = centre;
-            while hi + 1 < within.len() && within[hi + 1].1 {
-                hi += 1;
-            }
-            format!("{} .. {}", short(within[lo].0), short(within[hi].0))
-        } else {
-            "none".to_string()
+        let range = match within_band(&mut within) {
+            Some((lo, hi)) => format!("{} .. {}", short(lo), short(hi)),
+            None => "none".to_string(),
         };
         writeln!(
             out,
@@ -545,6 +533,28 @@ fn print_summary(out: &mut dyn Write, rows: &[SweepRow], path: &Path) -> io::Res
 }
 
 /// A value with at most six decimals and no trailing zeros.
+/// The contiguous band of changes within the limits around the change nearest zero (a grid
+/// need not hold zero itself: GLOW's steps of 7.5 kg from −100 kg do not), as its lowest and
+/// highest change; `None` when that change is outside the limits. `within`: (change, within
+/// the limits) per case, in any order.
+fn within_band(within: &mut [(f64, bool)]) -> Option<(f64, f64)> {
+    within.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let centre =
+        (0..within.len()).min_by(|&i, &j| within[i].0.abs().total_cmp(&within[j].0.abs()))?;
+    if !within[centre].1 {
+        return None;
+    }
+    let mut lo = centre;
+    while lo > 0 && within[lo - 1].1 {
+        lo -= 1;
+    }
+    let mut hi = centre;
+    while hi + 1 < within.len() && within[hi + 1].1 {
+        hi += 1;
+    }
+    Some((within[lo].0, within[hi].0))
+}
+
 fn short(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -552,5 +562,28 @@ fn short(v: f64) -> String {
         "0".into()
     } else {
         s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::within_band;
+
+    #[test]
+    fn the_band_centres_on_the_change_nearest_zero_when_the_grid_has_none() {
+        // GLOW's grid: -100 .. 50 kg by 7.5 kg; -2.5 within, +5 outside.
+        let mut w: Vec<(f64, bool)> = (0..21)
+            .map(|k| {
+                let d = -100.0 + 7.5 * f64::from(k);
+                (d, d < 0.0)
+            })
+            .rev()
+            .collect();
+        assert_eq!(within_band(&mut w), Some((-100.0, -2.5)));
+        let mut w = vec![(1.0, true), (-1.0, false), (0.0, true), (2.0, false)];
+        assert_eq!(within_band(&mut w), Some((0.0, 1.0)));
+        let mut w = vec![(-1.0, true), (0.0, false), (1.0, true)];
+        assert_eq!(within_band(&mut w), None);
+        assert_eq!(within_band(&mut []), None);
     }
 }
