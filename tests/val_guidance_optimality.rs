@@ -10,34 +10,19 @@
 
 mod common;
 
-use common::{fixture, rel};
+use common::{fixture, mass_at_insertion_kg, rel};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions, Insertion};
 use lv_core::mission::{FileSource, MissionDocument};
 use lv_sens::optimize::{optimize, problem_of, Outcome};
 
-/// The stack's mass at cutoff (the insertion), kg.
-fn mass_at_insertion_kg(f: &Flight) -> f64 {
-    let t = f.insertion.as_ref().expect("an insertion").t_s;
-    let row = f.rows.iter().rev().find(|r| r.t_s == t).expect("the row");
-    row.diagnostics.mass.mass_kg
-}
-
 /// The fixture with its steering replaced by closed-loop guidance aimed at `[target]`, the
 /// stage-2 energy cutoff (guidance cuts off) and `[optimization]` left out.
 fn guided_document() -> MissionDocument {
-    let text = std::fs::read_to_string(fixture("vacuum_two_stage.toml")).unwrap();
-    let mut value: toml::Value = toml::from_str(&text).unwrap();
-    let root = value.as_table_mut().unwrap();
-    assert!(root.remove("optimization").is_some());
-    let stages = root["vehicle"]["stage"].as_array_mut().unwrap();
+    let mut value = common::vacuum_two_stage_closed_loop();
+    let stages = value["vehicle"]["stage"].as_array_mut().unwrap();
     let engine = stages[1]["engine"].as_table_mut().unwrap();
     assert!(engine.remove("cutoff").is_some());
-    let phase = root["flight"]["steering"].as_array_mut().unwrap()[0]
-        .as_table_mut()
-        .unwrap();
-    let law: toml::Value = toml::from_str("type = \"closed_loop\"").unwrap();
-    phase.insert("law".into(), law);
     let guided = toml::to_string(&value).unwrap();
     MissionDocument::from_toml_str(&guided, "vacuum_two_stage.toml", FileSource::Embedded).unwrap()
 }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{array_field, launch_frame_axis, ned_axis, node_table};
+use common::{array_field, launch_frame_axis, mass_at_insertion_kg, ned_axis, node_table};
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::MissionDocument;
@@ -15,12 +15,6 @@ use std::path::Path;
 
 /// Betts's optimum mass at cutoff, kg (ASSET: 7529.749 kg).
 const PUBLISHED_OPTIMUM_KG: f64 = 7529.712;
-
-fn mass_at_insertion_kg(f: &Flight) -> f64 {
-    let t = f.insertion.as_ref().expect("an insertion").t_s;
-    let row = f.rows.iter().rev().find(|r| r.t_s == t).expect("the row");
-    row.diagnostics.mass.mass_kg
-}
 
 /// The benchmark's elements at cutoff within its accuracy: a ± 1 km, e ± 1e-4, i, RAAN and
 /// argument of perigee ± 0.01°.

@@ -10,7 +10,6 @@
 
 mod common;
 
-use common::fixture;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::mission::{FileSource, Mission};
@@ -21,11 +20,8 @@ const TARGET: (f64, f64, f64) = (400_000.0, 7_668.560943331511, 10.0);
 /// The fixture, guided, with a solid upper stage of `propellant_kg` burning `burn_s` at
 /// vacuum Isp `isp_s`.
 fn solid_guided(propellant_kg: f64, burn_s: f64, isp_s: f64) -> Mission {
-    let text = std::fs::read_to_string(fixture("vacuum_two_stage.toml")).unwrap();
-    let mut value: toml::Value = toml::from_str(&text).unwrap();
-    let root = value.as_table_mut().unwrap();
-    assert!(root.remove("optimization").is_some());
-    let stages = root["vehicle"]["stage"].as_array_mut().unwrap();
+    let mut value = common::vacuum_two_stage_closed_loop();
+    let stages = value["vehicle"]["stage"].as_array_mut().unwrap();
     let upper = stages[1].as_table_mut().unwrap();
     assert!(upper.remove("engine").is_some());
     let motor = format!(
@@ -34,13 +30,6 @@ fn solid_guided(propellant_kg: f64, burn_s: f64, isp_s: f64) -> Mission {
     upper.insert("motor".into(), toml::from_str(&motor).unwrap());
     let mass_model = "model = \"geometry\"\ngrain_length_fraction = 0.8";
     upper.insert("mass_model".into(), toml::from_str(mass_model).unwrap());
-    let phase = root["flight"]["steering"].as_array_mut().unwrap()[0]
-        .as_table_mut()
-        .unwrap();
-    phase.insert(
-        "law".into(),
-        toml::from_str("type = \"closed_loop\"").unwrap(),
-    );
     let guided = toml::to_string(&value).unwrap();
     Mission::from_toml_str(&guided, "vacuum_two_stage.toml", FileSource::Embedded).unwrap()
 }

@@ -255,3 +255,28 @@ interval_s = {interval_s}
         }
     }
 }
+
+/// The flight's mass at its insertion (the row at the insertion time), kg.
+pub fn mass_at_insertion_kg(f: &lv_core::flight::Flight) -> f64 {
+    let t = f.insertion.as_ref().expect("an insertion").t_s;
+    let row = f.rows.iter().rev().find(|r| r.t_s == t).expect("the row");
+    row.diagnostics.mass.mass_kg
+}
+
+/// The vacuum two-stage fixture (`vacuum_two_stage.toml`) as a TOML tree with its steering
+/// replaced by closed-loop guidance aimed at `[target]` and `[optimization]` left out; the
+/// caller edits it further.
+pub fn vacuum_two_stage_closed_loop() -> toml::Value {
+    let text = std::fs::read_to_string(fixture("vacuum_two_stage.toml")).unwrap();
+    let mut value: toml::Value = toml::from_str(&text).unwrap();
+    let root = value.as_table_mut().unwrap();
+    assert!(root.remove("optimization").is_some());
+    let phase = root["flight"]["steering"].as_array_mut().unwrap()[0]
+        .as_table_mut()
+        .unwrap();
+    phase.insert(
+        "law".into(),
+        toml::from_str("type = \"closed_loop\"").unwrap(),
+    );
+    value
+}

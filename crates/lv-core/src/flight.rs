@@ -526,6 +526,8 @@ struct Simulation<'m> {
     closed_loop: Option<ClosedLoopRun>,
     /// What closed-loop guidance did.
     guidance_report: Option<crate::closed_loop::GuidanceReport>,
+    /// The navigation error now (none: perfect navigation).
+    navigation: Option<crate::navigation::NavigationError>,
 }
 
 /// A closed-loop guidance phase under way.
@@ -541,9 +543,6 @@ struct ClosedLoopRun {
 }
 
 /// Cycles running without a solution after which a guided flight stops.
-/// A solid top stage's held solution counts as within reach when it lacks at most this
-/// much burn, s.
-const SOLID_REACH_TOLERANCE_S: f64 = 1e-3;
 const MAX_FAILED_GUIDANCE_CYCLES: u32 = 5;
 
 /// Longest step the adaptive method may take, s.
@@ -690,7 +689,19 @@ impl<'m> Simulation<'m> {
             condition_phase_fired: vec![false; mission.flight.steering.len()],
             closed_loop: None,
             guidance_report: None,
+            navigation: None,
         };
+        // The navigation frame is aligned where and when the flight starts.
+        if !mission.navigation.is_perfect() {
+            let r = Vector3::new(sim.x[0], sim.x[1], sim.x[2]);
+            let (_, dcm_ned_from_ecef) = mission.shape.altitude_and_ned(&r);
+            let dcm_eci_from_ned =
+                mission.earth_rotation.dcm_eci_from_ecef(0.0) * dcm_ned_from_ecef.transpose();
+            sim.navigation = Some(crate::navigation::NavigationError::at_alignment(
+                &mission.navigation,
+                &dcm_eci_from_ned,
+            ));
+        }
         sim.refresh_fixed_mass();
         sim
     }
@@ -818,6 +829,64 @@ impl<'m> Simulation<'m> {
         0.5 * v_inertial.norm_squared() + self.mission.gravity.potential_j_kg(&r, alt_m)
     }
 
+    /// The mechanical energy as navigation knows it, J/kg: guided cutoff's measure (the
+    /// true one when navigation is perfect; `alt_m` is the true state's altitude).
+    fn navigated_energy_j_kg(&self, x: &StateVector, alt_m: f64) -> f64 {
+        if self.navigation.is_none() {
+            return self.mechanical_energy_j_kg(x, alt_m);
+        }
+        let nav = self.navigated(x);
+        let r = Vector3::new(nav[0], nav[1], nav[2]);
+        self.mechanical_energy_j_kg(&nav, self.mission.shape.altitude_and_ned(&r).0)
+    }
+
+    /// The state `x` (now, ECEF) as navigation knows it: the navigation error added.
+    fn navigated(&self, x: &StateVector) -> StateVector {
+        let Some(nav) = &self.navigation else {
+            return *x;
+        };
+        let rotation = &self.mission.earth_rotation;
+        let (r_eci, v_eci) = rotation.ecef_to_eci(
+            self.t_s,
+            &Vector3::new(x[0], x[1], x[2]),
+            &Vector3::new(x[3], x[4], x[5]),
+        );
+        let (r, v) =
+            rotation.eci_to_ecef(self.t_s, &(r_eci + nav.dr_eci_m), &(v_eci + nav.dv_eci_mps));
+        let mut y = *x;
+        y.fixed_rows_mut::<3>(0).copy_from(&r);
+        y.fixed_rows_mut::<3>(3).copy_from(&v);
+        y
+    }
+
+    /// Advances the navigation error over the step from `p0` to `p1` (not while the
+    /// vehicle stands on the pad: the system is aligned at lift-off).
+    fn advance_navigation(&mut self, p0: &FlightPoint, p1: &FlightPoint) {
+        if self.on_pad {
+            return;
+        }
+        let Some(nav) = self.navigation.as_mut() else {
+            return;
+        };
+        let rotation = &self.mission.earth_rotation;
+        let sample = |p: &FlightPoint| {
+            let dcm_eci_from_ecef = rotation.dcm_eci_from_ecef(p.t_s);
+            crate::navigation::ImuSample {
+                r_eci_m: dcm_eci_from_ecef * Vector3::new(p.y[0], p.y[1], p.y[2]),
+                dcm_eci_from_body: dcm_eci_from_ecef
+                    * crate::frames::dcm_from_quat(&p.aux.q_body_from_ecef).transpose(),
+                specific_force_body_mps2: p.aux.specific_force_body,
+            }
+        };
+        nav.advance(
+            &self.mission.navigation,
+            self.mission.gravity.mu_m3_s2(),
+            &sample(p0),
+            &sample(p1),
+            p1.t_s - p0.t_s,
+        );
+    }
+
     /// The steering phase on an altitude (`qbar`: on a dynamic pressure after max-q) that
     /// comes next: the lowest altitude (the highest pressure) not yet reached.
     fn next_steering_condition(&self, qbar: bool) -> Option<Condition> {
@@ -883,7 +952,7 @@ impl<'m> Simulation<'m> {
                 .apogee_timing(x)
                 .map_or(-1.0, |(since, _)| since - offset_s),
             Condition::Cutoff(_, c) => self.cutoff_value(c, x),
-            Condition::GuidedCutoff(_, e) => self.mechanical_energy_j_kg(x, d.alt_geodetic_m) - e,
+            Condition::GuidedCutoff(_, e) => self.navigated_energy_j_kg(x, d.alt_geodetic_m) - e,
         }
     }
 
@@ -1129,6 +1198,7 @@ impl<'m> Simulation<'m> {
             self.t_s = lands_on.unwrap_or(step_end_s);
             end.t_s = self.t_s;
             self.x = end.y;
+            self.advance_navigation(&current, &end);
             self.track_extremes(&end.aux, true);
             let output_due = self.t_s == next_output;
             if output_due {
@@ -1243,7 +1313,9 @@ impl<'m> Simulation<'m> {
         self.steering_after(StageEvent::Burnout, k);
         if self.mission.vehicle.is_last(stage) {
             // Closed-loop guidance ends with the top stage's burn.
-            self.closed_loop = None;
+            if self.closed_loop.take().is_some() {
+                self.close_guidance_report(k);
+            }
             self.schedule
                 .retain(|e| !matches!(e.1, Scheduled::GuidanceCycle));
             // A later burn to come, or the insertion.
@@ -1281,6 +1353,28 @@ impl<'m> Simulation<'m> {
                 let at = self.schedule.partition_point(|e| e.0 < t);
                 self.schedule
                     .insert(at, (t, Scheduled::Ignition(above.index())));
+            }
+        }
+    }
+
+    /// The guidance report's end: the navigation error and the margin (a liquid top stage's
+    /// propellant left where guidance cut it off; a solid's as its first solution within
+    /// reach found it; the shortfall, negative, where the margin ran out).
+    fn close_guidance_report(&mut self, k: usize) {
+        let left_kg = self.propellant_left_kg(k);
+        let navigation = self.navigation;
+        if let Some(r) = self.guidance_report.as_mut() {
+            r.navigation_error = navigation;
+            // A margin that ran out is the shortfall at the end, whatever the start found.
+            let ran_out = !r.cut_off_on_target && r.shortfall_kg() > 0.0;
+            if r.propellant_margin_kg.is_none() || ran_out {
+                let liquid_cut_off = self.mission.vehicle.stages[k].propulsion.solid().is_none()
+                    && r.cut_off_on_target;
+                r.propellant_margin_kg = Some(if liquid_cut_off {
+                    left_kg
+                } else {
+                    -r.shortfall_kg()
+                });
             }
         }
     }
@@ -1524,6 +1618,8 @@ impl<'m> Simulation<'m> {
                 predictions: 0,
                 last: None,
                 cut_off_on_target: false,
+                propellant_margin_kg: None,
+                navigation_error: None,
             });
             self.guidance_cycle();
         }
@@ -1612,10 +1708,12 @@ impl<'m> Simulation<'m> {
         // A cycle at an event (a phase keyed to an ignition) comes before the flight's own
         // refresh after it: the mass must be the stack's as it is now.
         self.refresh_fixed_mass();
+        // Guidance sees the navigated state.
+        let nav_x = self.navigated(&self.x);
         let (r_eci, v_eci) = mission.earth_rotation.ecef_to_eci(
             self.t_s,
-            &Vector3::new(self.x[0], self.x[1], self.x[2]),
-            &Vector3::new(self.x[3], self.x[4], self.x[5]),
+            &Vector3::new(nav_x[0], nav_x[1], nav_x[2]),
+            &Vector3::new(nav_x[3], nav_x[4], nav_x[5]),
         );
         let point = crate::dynamics::derivative(&self.context(), self.t_s, &self.x);
         let solved = self.arcs_ahead(law.predictor_step_s).and_then(|mut arcs| {
@@ -1696,8 +1794,13 @@ impl<'m> Simulation<'m> {
                 report.cycles += 1;
                 report.predictions += u64::from(solution.predictions);
                 report.last = Some(solution);
+                // A solid top stage's margin as guidance first finds it.
+                if report.propellant_margin_kg.is_none() {
+                    report.propellant_margin_kg = solution.spare_propellant_kg;
+                }
+                // The command is flown in the navigation frame.
                 self.mode = GuidanceMode::ClosedLoop {
-                    steering: solution.steering,
+                    steering: self.flown_steering(&solution.steering),
                 };
                 let top_burning = self
                     .active
@@ -1716,12 +1819,14 @@ impl<'m> Simulation<'m> {
                     // it, on target if that solution is within reach (to a millisecond of
                     // burn: at the optimum, the edge of reach, it may lack a few grams).
                     if let Some(r) = self.guidance_report.as_mut() {
-                        r.cut_off_on_target = solution.shortfall_s <= SOLID_REACH_TOLERANCE_S;
+                        let tolerance_s = crate::closed_loop::SOLID_REACH_TOLERANCE_S;
+                        r.cut_off_on_target = solution.shortfall_s <= tolerance_s
+                            && solution.surplus_s <= tolerance_s;
                     }
                 } else if holding {
                     run.cutoff_energy_j_kg = Some(solution.terminal_energy_j_kg);
                     let alt = self.context_altitude_m();
-                    if self.mechanical_energy_j_kg(&self.x, alt) >= solution.terminal_energy_j_kg {
+                    if self.navigated_energy_j_kg(&self.x, alt) >= solution.terminal_energy_j_kg {
                         let k = self.active.expect("the top stage burns");
                         if let Some(r) = self.guidance_report.as_mut() {
                             r.cut_off_on_target = true;
@@ -1749,6 +1854,19 @@ impl<'m> Simulation<'m> {
                     self.schedule_guidance_cycle(self.t_s + law.cycle_s);
                 }
             }
+        }
+    }
+
+    /// Guidance's steering (in the navigation frame) as it truly points: turned back by the
+    /// navigation frame's attitude error.
+    fn flown_steering(&self, s: &crate::closed_loop::Steering) -> crate::closed_loop::Steering {
+        let Some(nav) = &self.navigation else {
+            return *s;
+        };
+        crate::closed_loop::Steering {
+            lambda_v_eci: nav.truly(&s.lambda_v_eci),
+            lambda_r_eci: nav.truly(&s.lambda_r_eci),
+            ..*s
         }
     }
 

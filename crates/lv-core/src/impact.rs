@@ -163,6 +163,8 @@ pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
         integrator,
         autopilot: mission.autopilot,
         variable_mass_terms: mission.variable_mass_terms,
+        // A falling body is not guided.
+        navigation: Default::default(),
         sensitivity: Vec::new(),
         dispersions: Vec::new(),
         estimates: Vec::new(),

@@ -24,6 +24,7 @@ pub mod impact;
 pub mod integrate;
 pub mod mission;
 pub mod model;
+pub mod navigation;
 pub mod orbit;
 pub mod params;
 pub mod vehicle;

@@ -499,6 +499,9 @@ pub struct Mission {
     pub autopilot: AutopilotSettings,
     /// Variable-mass terms in the rotational equations (6DOF).
     pub variable_mass_terms: VariableMassTerms,
+    /// The inertial navigation system's errors, which closed-loop guidance navigates by
+    /// (all zero: perfect navigation).
+    pub navigation: crate::navigation::NavigationErrors,
     /// The study set (what `lvs sweep --all` sweeps, in order), each parameter with its
     /// default range (the file's, else the parameter's own: the paper's Table 4 for its
     /// eleven).

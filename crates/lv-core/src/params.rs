@@ -676,14 +676,21 @@ impl KeyPath {
 
     /// The value the loader takes for this field when the file leaves it out (its table
     /// being there), for the optional fields a study or a search may change: the wind's
-    /// scale 1, rotation 0° and turbulence seed 1, and `flight.steering_inclination_deg`,
-    /// the inclination the steering aims at, the target's. So such a field can be freed,
-    /// swept and tuned without first being written into the file.
+    /// scale 1, rotation 0° and turbulence seed 1, every `[navigation]` error 0, and
+    /// `flight.steering_inclination_deg`, the inclination the steering aims at, the
+    /// target's. So such a field can be freed, swept and tuned without first being written
+    /// into the file.
     pub fn omitted_value(&self, doc: &Value) -> Option<f64> {
         self.parent_table(doc)?;
         match self.to_string().as_str() {
             "environment.wind.scale" | "environment.wind.turbulence.seed" => Some(1.0),
             "environment.wind.rotation_deg" => Some(0.0),
+            path if path.strip_prefix("navigation.").is_some_and(|field| {
+                crate::mission::config::NavigationConfig::FIELDS.contains(&field)
+            }) =>
+            {
+                Some(0.0)
+            }
             "flight.steering_inclination_deg" => KeyPath::parse("target.inclination_deg")
                 .ok()?
                 .get(doc)

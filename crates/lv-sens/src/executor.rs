@@ -166,7 +166,7 @@ pub fn invalid(case: &Case, reason: String) -> CaseRecord {
         reason,
         insertion: None,
         loads: None,
-        guidance_shortfall_kg: None,
+        guidance: None,
         target: None,
         impacts: Vec::new(),
     }

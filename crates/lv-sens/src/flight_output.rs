@@ -406,6 +406,16 @@ pub struct GuidanceSummary {
     pub predicted_cutoff_t_s: Option<f64>,
     /// The propellant the last solution lacked to reach the target, kg (0: within reach).
     pub shortfall_kg: f64,
+    /// The top stage's propellant to spare at the target, kg (negative: short; see
+    /// `lv_core::closed_loop::GuidanceReport::propellant_margin_kg`).
+    pub propellant_margin_kg: Option<f64>,
+    /// The navigation error when guidance ended, ECI (`None`: perfect navigation):
+    /// position, m.
+    pub nav_dr_eci_m: Option<[f64; 3]>,
+    /// Velocity, m/s.
+    pub nav_dv_eci_mps: Option<[f64; 3]>,
+    /// The navigation frame's attitude error (rotation vector), rad.
+    pub nav_phi_eci_rad: Option<[f64; 3]>,
 }
 
 impl GuidanceSummary {
@@ -419,6 +429,10 @@ impl GuidanceSummary {
             cut_off_on_target: r.cut_off_on_target,
             predicted_cutoff_t_s: r.last.map(|s| s.cutoff_s),
             shortfall_kg: r.shortfall_kg(),
+            propellant_margin_kg: r.propellant_margin_kg,
+            nav_dr_eci_m: r.navigation_error.map(|n| n.dr_eci_m.into()),
+            nav_dv_eci_mps: r.navigation_error.map(|n| n.dv_eci_mps.into()),
+            nav_phi_eci_rad: r.navigation_error.map(|n| n.phi_eci_rad.into()),
         }
     }
 }

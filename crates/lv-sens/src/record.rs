@@ -221,9 +221,8 @@ pub struct CaseRecord {
     pub insertion: Option<InsertionRecord>,
     /// The flight's largest loads (`None` when it could not fly).
     pub loads: Option<Loads>,
-    /// The propellant closed-loop guidance's last solution lacked to reach its target, kg
-    /// (0 within reach; `None` for a flight without closed-loop guidance).
-    pub guidance_shortfall_kg: Option<f64>,
+    /// What closed-loop guidance did (`None` for a flight without it).
+    pub guidance: Option<GuidanceOutcome>,
     /// Target orbit and injection accuracy limits, for `within_limits`.
     pub target: Option<Target>,
     /// Where each droppable body came down, in the study's body order
@@ -383,6 +382,14 @@ impl LoadCells {
 /// The load columns the Monte Carlo summary gives statistics of.
 pub const LOAD_COLUMNS: [&str; 2] = ["max_qbar_pa", "max_qalpha_pa_deg"];
 
+/// The numeric closed-loop guidance columns a Monte Carlo summary gives statistics of.
+pub const GUIDANCE_COLUMNS: [&str; 4] = [
+    "guidance_shortfall_kg",
+    "propellant_margin_kg",
+    "nav_position_error_m",
+    "nav_velocity_error_mps",
+];
+
 impl CaseRecord {
     /// A record from a flight.
     pub fn from_flight(
@@ -403,9 +410,40 @@ impl CaseRecord {
             reason,
             insertion: InsertionRecord::from_flight(f),
             loads: Some(Loads::of(f)),
-            guidance_shortfall_kg: f.guidance.as_ref().map(|g| g.shortfall_kg()),
+            guidance: f.guidance.as_ref().map(GuidanceOutcome::of),
             target,
             impacts: Vec::new(),
+        }
+    }
+}
+
+/// What closed-loop guidance did in one case, as the study files report it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceOutcome {
+    /// Whether the top stage ended on the target (see
+    /// `lv_core::closed_loop::GuidanceReport::cut_off_on_target`).
+    pub on_target: bool,
+    /// The propellant its last solution lacked to reach the target, kg (0 within reach).
+    pub shortfall_kg: f64,
+    /// The top stage's propellant to spare at the target, kg (negative: the shortfall; NaN
+    /// when unknown): see `lv_core::closed_loop::GuidanceReport::propellant_margin_kg`.
+    pub propellant_margin_kg: f64,
+    /// The navigation's position error when guidance ended, m (0: perfect navigation).
+    pub nav_position_error_m: f64,
+    /// The navigation's velocity error when guidance ended, m/s.
+    pub nav_velocity_error_mps: f64,
+}
+
+impl GuidanceOutcome {
+    /// The outcome of a flight's guidance report.
+    pub fn of(r: &lv_core::closed_loop::GuidanceReport) -> Self {
+        let nav = r.navigation_error.unwrap_or_default();
+        Self {
+            on_target: r.cut_off_on_target,
+            shortfall_kg: r.shortfall_kg(),
+            propellant_margin_kg: r.propellant_margin_kg.unwrap_or(f64::NAN),
+            nav_position_error_m: nav.dr_eci_m.norm(),
+            nav_velocity_error_mps: nav.dv_eci_mps.norm(),
         }
     }
 }
@@ -481,11 +519,31 @@ impl DeltaCells {
     }
 }
 
-/// The closed-loop guidance column: the propellant its last solution lacked to reach the
-/// target, kg (0 within reach; empty for a flight without closed-loop guidance).
+/// The closed-loop guidance columns (empty for a flight without closed-loop guidance):
+/// whether the top stage ended on the target; the propellant its last solution lacked to
+/// reach the target, kg (0 within reach); the top
+/// stage's propellant to spare, kg (negative: short); the navigation's position and
+/// velocity errors at the end of guidance, m and m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GuidanceCell {
+    guidance_on_target: Option<bool>,
     guidance_shortfall_kg: Num,
+    propellant_margin_kg: Num,
+    nav_position_error_m: Num,
+    nav_velocity_error_mps: Num,
+}
+
+impl GuidanceCell {
+    fn of(g: Option<&GuidanceOutcome>) -> Self {
+        let cell = |f: fn(&GuidanceOutcome) -> f64| Num(g.map_or(f64::NAN, f));
+        Self {
+            guidance_on_target: g.map(|g| g.on_target),
+            guidance_shortfall_kg: cell(|g| g.shortfall_kg),
+            propellant_margin_kg: cell(|g| g.propellant_margin_kg),
+            nav_position_error_m: cell(|g| g.nav_position_error_m),
+            nav_velocity_error_mps: cell(|g| g.nav_velocity_error_mps),
+        }
+    }
 }
 
 /// The last column of both files: why a case failed (empty when it did not).
@@ -512,9 +570,7 @@ impl ResultCells {
             InsertionCells::of(r.insertion.as_ref()),
             DeltaCells::of(nominal.and_then(|n| deltas(r, n))),
             LoadCells::of(r.loads.as_ref()),
-            GuidanceCell {
-                guidance_shortfall_kg: Num(r.guidance_shortfall_kg.unwrap_or(f64::NAN)),
-            },
+            GuidanceCell::of(r.guidance.as_ref()),
             ReasonCell {
                 reason: r.reason.clone(),
             },
@@ -527,9 +583,7 @@ impl ResultCells {
             InsertionCells::of(None),
             DeltaCells::of(None),
             LoadCells::of(None),
-            GuidanceCell {
-                guidance_shortfall_kg: Num(f64::NAN),
-            },
+            GuidanceCell::of(None),
             ReasonCell {
                 reason: String::new(),
             },
@@ -580,7 +634,7 @@ pub fn sweep_columns(bodies: &[String]) -> Vec<String> {
         reason: String::new(),
         insertion: None,
         loads: None,
-        guidance_shortfall_kg: None,
+        guidance: None,
         target: None,
         impacts: Vec::new(),
     };
@@ -682,7 +736,7 @@ mod tests {
                 ..nominal
             }),
             loads: None,
-            guidance_shortfall_kg: None,
+            guidance: None,
             target: Some(target),
             impacts: Vec::new(),
         };
@@ -719,7 +773,8 @@ mod tests {
             "case,param,delta,value,status,t_insertion_s,alt_geodetic_m,radial_alt_m,\
              v_inertial_mps,gamma_inertial_deg,inclination_deg,mean_alt_m,perigee_alt_m,\
              apogee_alt_m,ecc,d_alt_geodetic_m,d_alt_geodetic_pct,d_v_mps,d_incl_deg,\
-             within_limits,max_qbar_pa,max_qalpha_pa_deg,max_qalpha_t_s,guidance_shortfall_kg,reason"
+             within_limits,max_qbar_pa,max_qalpha_pa_deg,max_qalpha_t_s,guidance_on_target,guidance_shortfall_kg,propellant_margin_kg,\
+             nav_position_error_m,nav_velocity_error_mps,reason"
         );
         // Distinct values: each cell must sit under its own column.
         let i = InsertionRecord {
@@ -785,7 +840,7 @@ mod tests {
             reason: reason.into(),
             insertion: None,
             loads: None,
-            guidance_shortfall_kg: None,
+            guidance: None,
             target: None,
             impacts: Vec::new(),
         };
@@ -799,9 +854,9 @@ mod tests {
         assert_eq!(cells[19], "false");
         // A case that did not fly has no loads.
         assert_eq!(&cells[20..23], ["", "", ""]);
-        // Nor guidance.
-        assert_eq!(cells[23], "");
-        assert_eq!(cells[24], reason);
+        // Nor guidance (on target, shortfall, margin, the navigation's two errors).
+        assert_eq!(&cells[23..28], ["", "", "", "", ""]);
+        assert_eq!(cells[28], reason);
     }
 
     #[test]

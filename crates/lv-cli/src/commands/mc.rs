@@ -160,6 +160,18 @@ fn print_summary(out: &mut dyn Write, s: &McSummary) -> io::Result<()> {
             print_statistics(out, name, e, 22)?;
         }
     }
+    if let Some(g) = &s.guidance {
+        writeln!(
+            out,
+            "\nguided: {} samples on target, the margin ran out in {} ({:.1} %)",
+            g.on_target,
+            g.margin_ran_out,
+            100.0 * g.fraction_margin_ran_out
+        )?;
+        for (name, e) in &g.columns {
+            print_statistics(out, name, e, 22)?;
+        }
+    }
     if !s.impacts.is_empty() {
         writeln!(
             out,

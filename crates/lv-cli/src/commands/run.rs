@@ -130,11 +130,16 @@ fn print_summary(
         writeln!(out, "reason    {reason}")?;
     }
     if let Some(g) = &f.guidance {
+        let surplus_s = g.last.map_or(0.0, |s| s.surplus_s);
         let ending = match (g.cut_off_on_target, g.shortfall_kg()) {
             (true, _) => "cut off on the target's energy".to_string(),
             (false, s) if s > 0.0 => {
                 format!("out of reach: {s:.1} kg of propellant short, burnt to depletion")
             }
+            (false, _) if surplus_s > 0.0 => format!(
+                "within reach at the edge: the optimal law flown to depletion, {:.1} ms of burn to spare unspent",
+                surplus_s * 1e3
+            ),
             (false, _) => "no guided cutoff".to_string(),
         };
         writeln!(
@@ -142,6 +147,20 @@ fn print_summary(
             "guidance  phase {}: {} cycles ({} without a solution), {} predictions; {ending}",
             g.phase, g.cycles, g.failed_cycles, g.predictions
         )?;
+        if let Some(margin) = g.propellant_margin_kg {
+            writeln!(
+                out,
+                "margin    {margin:.2} kg of top-stage propellant to spare"
+            )?;
+        }
+        if let Some(n) = &g.navigation_error {
+            writeln!(
+                out,
+                "nav error {:.1} m, {:.3} m/s at the end of guidance",
+                n.dr_eci_m.norm(),
+                n.dv_eci_mps.norm()
+            )?;
+        }
     }
     writeln!(
         out,

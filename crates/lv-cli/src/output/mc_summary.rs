@@ -15,7 +15,7 @@ use lv_core::dynamics::Dof;
 use lv_core::frames::PlanetShape;
 use lv_core::params::Distribution;
 use lv_sens::problem::TargetingProblem;
-use lv_sens::record::{insertion_columns, LOAD_COLUMNS};
+use lv_sens::record::{insertion_columns, GUIDANCE_COLUMNS, LOAD_COLUMNS};
 use lv_sens::MonteCarlo;
 use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
@@ -381,6 +381,9 @@ pub struct McSummary {
     /// each sample), over the samples that flew.
     #[serde(default)]
     pub loads: BTreeMap<String, Statistics>,
+    /// Closed-loop guidance over the samples, when the mission flies it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guidance: Option<GuidanceStatistics>,
     /// The re-targeting, when the samples were re-targeted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub retarget: Option<RetargetSummary>,
@@ -388,6 +391,20 @@ pub struct McSummary {
     /// [`super::impact_dispersion`]).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub impacts: BTreeMap<String, BodyDispersion>,
+}
+
+/// Closed-loop guidance over a Monte Carlo's samples.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GuidanceStatistics {
+    /// Samples whose top stage ended on the target.
+    pub on_target: usize,
+    /// Samples whose margin ran out: not on the target, and short of propellant.
+    pub margin_ran_out: usize,
+    /// `margin_ran_out` over the samples.
+    pub fraction_margin_ran_out: f64,
+    /// Each of [`GUIDANCE_COLUMNS`] (the shortfall, the propellant margin, the navigation
+    /// errors at the end of guidance), over the guided samples.
+    pub columns: BTreeMap<String, Statistics>,
 }
 
 /// `n` of `samples` as a fraction (0 without samples).
@@ -436,6 +453,12 @@ impl McSummary {
             .chain(LOAD_COLUMNS.map(String::from))
             .map(|c| (c, Rows::Samples))
             .collect();
+        // The guidance columns, in a file of a guided mission (files before them lack them).
+        let guided_at = headers.iter().position(|h| h == "guidance_on_target");
+        let shortfall_at = headers.iter().position(|h| h == "guidance_shortfall_kg");
+        if guided_at.is_some() {
+            columns.extend(GUIDANCE_COLUMNS.map(|c| (c.to_string(), Rows::Samples)));
+        }
         let retarget = problem
             .map(|p| RetargetColumns::of(p, &headers, path))
             .transpose()?;
@@ -447,6 +470,7 @@ impl McSummary {
         let mut rows = 0_usize;
         let mut within = 0_usize;
         let mut met = 0_usize;
+        let (mut guided, mut on_target, mut ran_out) = (0_usize, 0_usize, 0_usize);
         let mut nominal: BTreeMap<String, Option<f64>> = insertion_columns
             .iter()
             .map(|c| (c.clone(), None))
@@ -469,6 +493,15 @@ impl McSummary {
                     .entry(cell(status_at).to_string())
                     .or_default() += 1;
                 within += usize::from(cell(within_at) == "true");
+                if let (Some(g), Some(s)) = (guided_at, shortfall_at) {
+                    let shortfall_kg = cell(s).parse::<f64>().unwrap_or(0.0);
+                    match cell(g) {
+                        "true" => on_target += 1,
+                        "false" => ran_out += usize::from(shortfall_kg > 0.0),
+                        _ => {}
+                    }
+                    guided += usize::from(!cell(g).is_empty());
+                }
                 if let Some(r) = &retarget {
                     let s = cell(r.status_at);
                     met += usize::from(s == "met");
@@ -483,6 +516,15 @@ impl McSummary {
         let insertion = take(insertion_columns.len() + DELTA_COLUMNS.len());
         let drawn = take(drawn_names.len());
         let loads = take(LOAD_COLUMNS.len());
+        let guidance = (guided_at.is_some() && guided > 0).then(|| GuidanceStatistics {
+            on_target,
+            margin_ran_out: ran_out,
+            fraction_margin_ran_out: fraction(ran_out, samples),
+            columns: take(GUIDANCE_COLUMNS.len()),
+        });
+        if guided_at.is_some() && guided == 0 {
+            take(GUIDANCE_COLUMNS.len());
+        }
         let retarget = match (problem, retarget) {
             (Some(p), Some(r)) => {
                 let mut flights = take(1);
@@ -518,6 +560,7 @@ impl McSummary {
             insertion,
             drawn,
             loads,
+            guidance,
             retarget,
             impacts,
         })

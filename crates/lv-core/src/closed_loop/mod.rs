@@ -183,6 +183,10 @@ enum Equations {
 struct Tally {
     iterations: u32,
     predictions: u32,
+    /// See [`Solution::spare_propellant_kg`].
+    spare_propellant_kg: Option<f64>,
+    /// See [`Solution::surplus_s`].
+    surplus_s: f64,
 }
 
 /// A converged solution.
@@ -201,6 +205,16 @@ pub struct Solution {
     pub shortfall_s: f64,
     /// The propellant that beyond-reach burn would take, kg.
     pub shortfall_kg: f64,
+    /// A solid top stage within reach: what the optimal burn to the target leaves of its
+    /// propellant, kg, where this cycle solved the optimal burn (the first cycle, and
+    /// wherever the held burn's branch was lost); `None` otherwise.
+    pub spare_propellant_kg: Option<f64>,
+    /// A solid top stage's burn beyond the solution's cutoff, s: 0 on the held burn (the
+    /// steering spends the energy to spare); where no held burn was found near the fold
+    /// (the optimum's burn within a few milliseconds of the motor's), the optimal law is
+    /// the solution and this is the burn it leaves over, whose energy the flight cannot
+    /// spend.
+    pub surplus_s: f64,
     /// Newton iterations.
     pub iterations: u32,
     /// Predictions flown.
@@ -238,6 +252,8 @@ pub enum GuidanceError {
 pub struct SolverMemory {
     jacobian: Option<SMatrix<f64, 7, 7>>,
     depletion: bool,
+    /// The last cycle found no held burn in the fold's band and flew the optimal law.
+    fold_band: bool,
 }
 
 /// The unknowns: λ_v (3), λ_r (3), the last arc's length (s).
@@ -266,6 +282,15 @@ const NAMES: [&str; 7] = [
 const BURN_TOLERANCE_S: f64 = 1e-6;
 /// Most Newton iterations in one solve.
 const MAX_ITERATIONS: u32 = 40;
+/// A solid top stage's burn to depletion counts as at the target's edge of reach when the
+/// optimal burn to the target differs from the motor's by at most this much, s: lacking
+/// it, the flight is on target (a few grams short); sparing it, the optimal law is flown.
+pub const SOLID_REACH_TOLERANCE_S: f64 = 1e-3;
+/// The fold's band, s of burn to spare: closer to the edge of reach than this, Newton may
+/// find no held burn (the equations are near-singular), and the optimal law is flown with
+/// its burn to spare ([`Solution::surplus_s`]) rather than the flight failing. 10 ms is
+/// under 1 m/s of a Minotaur-I fourth stage's speed.
+const FOLD_BAND_S: f64 = 1e-2;
 /// Starts off the fold of a solid top stage's burn to depletion, as turns of the thrust (rad)
 /// per square root of the fraction of the burn to spare.
 const FOLD_STEPS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
@@ -427,6 +452,7 @@ impl Problem<'_> {
                 return Ok(done);
             }
         }
+        let fold_band = memory.fold_band;
         *memory = SolverMemory::default();
         let (z, p) = self.newton(z0, memory, Equations::Optimal, tally)?;
         if z[6] >= available_s {
@@ -438,6 +464,23 @@ impl Problem<'_> {
         // needed moves as the square root of the energy to spare). Newton starts off it,
         // along the singular direction, at either side.
         let surplus_s = available_s - z[6];
+        if surplus_s <= SOLID_REACH_TOLERANCE_S {
+            // At the edge of reach (the optimum's burn within the tolerance of the motor's):
+            // the optimal law, which the held burn's differs from by less than the
+            // equations can resolve at the fold.
+            return Ok((z, p));
+        }
+        let in_band = surplus_s <= FOLD_BAND_S;
+        if in_band && fold_band {
+            memory.fold_band = true;
+            tally.surplus_s = surplus_s;
+            return Ok((z, p));
+        }
+        tally.spare_propellant_kg = self.arcs.last().and_then(|last| {
+            let (p, ignition_s) = last.burn?;
+            let burned_kg = |t_s: f64| p.propellant_burned_kg(t_s - ignition_s);
+            Some(burned_kg(last.end_s) - burned_kg(last.start_s + z[6]))
+        });
         let eq = Equations::Burn(available_s);
         let mut start = z;
         start[6] = available_s;
@@ -477,7 +520,15 @@ impl Problem<'_> {
                 }
             }
         }
-        Err(last_error)
+        if !in_band {
+            return Err(last_error);
+        }
+        // No held burn found this close to the fold: the optimal law, with its burn to
+        // spare (the solution says so, and the flight does not count it on target); the
+        // next cycles in the band fly it without searching again.
+        memory.fold_band = true;
+        tally.surplus_s = surplus_s;
+        Ok((z, p))
     }
 
     /// Newton's method from `z0` on `eq`, with the Jacobian of `memory` updated by
@@ -591,6 +642,8 @@ impl Problem<'_> {
             terminal_energy_j_kg: 0.5 * p.v_eci.norm_squared() + potential,
             shortfall_s,
             shortfall_kg,
+            spare_propellant_kg: tally.spare_propellant_kg,
+            surplus_s: tally.surplus_s,
             iterations: tally.iterations,
             predictions: tally.predictions,
         })
@@ -653,6 +706,14 @@ pub struct GuidanceReport {
     /// Whether the top stage cut off on the target's energy (false: its propellant ran out
     /// first, or the flight ended before).
     pub cut_off_on_target: bool,
+    /// The top stage's propellant to spare, kg: a liquid stage's left at its cutoff; a
+    /// solid's that the optimal burn to the target would leave unburnt, as guidance's first
+    /// solution within reach found it (the energy it then spends steering off the optimum).
+    /// Where the margin ran out (not on target, short), the shortfall at the end, negative.
+    /// `None` until guidance ends.
+    pub propellant_margin_kg: Option<f64>,
+    /// The navigation error when guidance ended (`None`: perfect navigation).
+    pub navigation_error: Option<crate::navigation::NavigationError>,
 }
 
 impl GuidanceReport {

@@ -47,7 +47,7 @@ pub use geodesy::{
 };
 pub use rotation::{
     dcm_from_euler321, dcm_from_quat, euler321_from_dcm, euler321_from_quat, quat_from_dcm,
-    quat_from_euler321, quat_from_x_axis_zero_roll, Euler321,
+    quat_from_euler321, quat_from_x_axis_zero_roll, rotation_by, Euler321,
 };
 pub use shape::PlanetShape;
 

@@ -36,6 +36,14 @@ pub fn r3(angle_rad: f64) -> Matrix3 {
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
+/// The matrix of the active rotation by the rotation vector `angle_axis_rad` (unit axis
+/// times angle, rad, right hand): `m * v` is `v` turned by that angle about that axis, in
+/// the same frame. (As a DCM it maps components in a frame to a frame turned by
+/// `-angle_axis_rad`.) For a small angle it is `I + [angle_axis_rad ×]`.
+pub fn rotation_by(angle_axis_rad: &Vector3) -> Matrix3 {
+    *Rotation3::from_scaled_axis(*angle_axis_rad).matrix()
+}
+
 /// `dcm_b_from_a` from the 3-2-1 Euler angles of b relative to a.
 pub fn dcm_from_euler321(e: &Euler321) -> Matrix3 {
     r1(e.roll_rad) * r2(e.pitch_rad) * r3(e.yaw_rad)

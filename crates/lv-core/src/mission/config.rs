@@ -36,6 +36,9 @@ pub struct MissionConfig {
     /// Optional terms of the equations of motion.
     #[serde(default)]
     pub dynamics: DynamicsConfig,
+    /// `[navigation]`: the errors of the inertial navigation system that closed-loop
+    /// guidance navigates by (perfect when omitted).
+    pub navigation: Option<NavigationConfig>,
     /// Output settings.
     #[serde(default)]
     pub output: OutputConfig,
@@ -1090,6 +1093,71 @@ pub struct DynamicsConfig {
     /// k in a lone −k (dJ/dt) ω term without jet damping (0 when omitted), for comparing
     /// with tools that model the variable-mass body so; not with `variable_mass_terms`.
     pub inertia_rate_factor: Option<f64>,
+}
+
+/// `[navigation]`: the inertial navigation system's errors, each zero when omitted (the
+/// nominal; `[dispersions]` draws them by key path, `navigation.accel_bias_x_mps2`).
+/// Closed-loop guidance sees the navigated state and its command is flown in the
+/// navigation frame.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationConfig {
+    /// Misalignment of the navigation frame at launch about the launch site's north axis
+    /// (a level tilt), deg.
+    #[serde(default)]
+    pub misalignment_north_deg: f64,
+    /// Misalignment about the east axis (the other level tilt), deg.
+    #[serde(default)]
+    pub misalignment_east_deg: f64,
+    /// Misalignment about the down axis (the azimuth error), deg.
+    #[serde(default)]
+    pub misalignment_down_deg: f64,
+    /// Accelerometer bias along body x, m/s².
+    #[serde(default)]
+    pub accel_bias_x_mps2: f64,
+    /// Accelerometer bias along body y, m/s².
+    #[serde(default)]
+    pub accel_bias_y_mps2: f64,
+    /// Accelerometer bias along body z, m/s².
+    #[serde(default)]
+    pub accel_bias_z_mps2: f64,
+    /// Accelerometer scale-factor error along body x, parts per million.
+    #[serde(default)]
+    pub accel_scale_x_ppm: f64,
+    /// Accelerometer scale-factor error along body y, parts per million.
+    #[serde(default)]
+    pub accel_scale_y_ppm: f64,
+    /// Accelerometer scale-factor error along body z, parts per million.
+    #[serde(default)]
+    pub accel_scale_z_ppm: f64,
+    /// Gyro drift about body x, deg/h.
+    #[serde(default)]
+    pub gyro_drift_x_deg_h: f64,
+    /// Gyro drift about body y, deg/h.
+    #[serde(default)]
+    pub gyro_drift_y_deg_h: f64,
+    /// Gyro drift about body z, deg/h.
+    #[serde(default)]
+    pub gyro_drift_z_deg_h: f64,
+}
+
+impl NavigationConfig {
+    /// The fields, by name: what a key path under `navigation.` may name (each 0 when the
+    /// file leaves it out).
+    pub const FIELDS: [&'static str; 12] = [
+        "misalignment_north_deg",
+        "misalignment_east_deg",
+        "misalignment_down_deg",
+        "accel_bias_x_mps2",
+        "accel_bias_y_mps2",
+        "accel_bias_z_mps2",
+        "accel_scale_x_ppm",
+        "accel_scale_y_ppm",
+        "accel_scale_z_ppm",
+        "gyro_drift_x_deg_h",
+        "gyro_drift_y_deg_h",
+        "gyro_drift_z_deg_h",
+    ];
 }
 
 /// `[output]`.

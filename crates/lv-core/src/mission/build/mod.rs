@@ -24,7 +24,7 @@ use wind::build_wind;
 use super::config::*;
 use super::MissionDocument;
 use crate::error::{MissionError, ModelError};
-use crate::frames::{EarthRotation, Epoch, Geodetic};
+use crate::frames::{EarthRotation, Epoch, Geodetic, Vector3};
 use crate::model::*;
 
 /// Highest launch pad, m.
@@ -159,6 +159,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         .as_ref()
         .map(|o| optimization::build_optimization(&ck, o, &doc.value, target.as_ref()))
         .transpose()?;
+    let navigation = build_navigation(&ck, c.navigation.as_ref(), &flight)?;
     Ok(Mission {
         name: c.name.clone(),
         launch_site: Geodetic::from_degrees(l.latitude_deg, l.longitude_deg, l.altitude_m),
@@ -177,6 +178,7 @@ pub(super) fn build(c: &MissionConfig, doc: &MissionDocument) -> Result<Mission,
         integrator,
         autopilot,
         variable_mass_terms: build_variable_mass_terms(&ck, &c.dynamics)?,
+        navigation,
         sensitivity,
         dispersions,
         estimates,
@@ -271,6 +273,64 @@ fn build_integrator(
         max_steps: i.max_steps,
         output_interval_s,
     })
+}
+
+/// `[navigation]`: the inertial navigation errors, in SI. They act through closed-loop
+/// guidance alone, so a flight without a `closed_loop` phase may not have any.
+fn build_navigation(
+    ck: &Checker,
+    n: Option<&NavigationConfig>,
+    flight: &FlightPlan,
+) -> Result<crate::navigation::NavigationErrors, MissionError> {
+    let Some(n) = n else {
+        return Ok(Default::default());
+    };
+    let angle = |name: &str, v: f64| {
+        ck.range(&format!("navigation.{name}"), v, -10.0, 10.0)
+            .map(f64::to_radians)
+    };
+    let bias = |name: &str, v: f64| ck.range(&format!("navigation.{name}"), v, -1.0, 1.0);
+    let scale = |name: &str, v: f64| {
+        ck.range(&format!("navigation.{name}"), v, -1e5, 1e5)
+            .map(|ppm| ppm * 1e-6)
+    };
+    let drift = |name: &str, v: f64| {
+        ck.range(&format!("navigation.{name}"), v, -3600.0, 3600.0)
+            .map(|deg_h| deg_h.to_radians() / 3600.0)
+    };
+    let errors = crate::navigation::NavigationErrors {
+        misalignment_ned_rad: Vector3::new(
+            angle("misalignment_north_deg", n.misalignment_north_deg)?,
+            angle("misalignment_east_deg", n.misalignment_east_deg)?,
+            angle("misalignment_down_deg", n.misalignment_down_deg)?,
+        ),
+        accel_bias_body_mps2: Vector3::new(
+            bias("accel_bias_x_mps2", n.accel_bias_x_mps2)?,
+            bias("accel_bias_y_mps2", n.accel_bias_y_mps2)?,
+            bias("accel_bias_z_mps2", n.accel_bias_z_mps2)?,
+        ),
+        accel_scale_error_body: Vector3::new(
+            scale("accel_scale_x_ppm", n.accel_scale_x_ppm)?,
+            scale("accel_scale_y_ppm", n.accel_scale_y_ppm)?,
+            scale("accel_scale_z_ppm", n.accel_scale_z_ppm)?,
+        ),
+        gyro_drift_body_rad_s: Vector3::new(
+            drift("gyro_drift_x_deg_h", n.gyro_drift_x_deg_h)?,
+            drift("gyro_drift_y_deg_h", n.gyro_drift_y_deg_h)?,
+            drift("gyro_drift_z_deg_h", n.gyro_drift_z_deg_h)?,
+        ),
+    };
+    let guided = flight
+        .steering
+        .iter()
+        .any(|p| matches!(p.law, SteeringLaw::ClosedLoop(_)));
+    if !errors.is_perfect() && !guided {
+        return Err(ck.err(
+            "navigation",
+            "navigation errors act through closed-loop guidance, and no [[flight.steering]] phase has law.type = \"closed_loop\" (open-loop phases fly the true attitude)",
+        ));
+    }
+    Ok(errors)
 }
 
 /// `[dynamics]`: the variable-mass terms.
