@@ -1708,13 +1708,16 @@ impl<'m> Simulation<'m> {
         // A cycle at an event (a phase keyed to an ignition) comes before the flight's own
         // refresh after it: the mass must be the stack's as it is now.
         self.refresh_fixed_mass();
-        // Guidance sees the navigated state.
-        let nav_x = self.navigated(&self.x);
-        let (r_eci, v_eci) = mission.earth_rotation.ecef_to_eci(
+        // Guidance sees the navigated state: the true one plus the navigation error (ECI).
+        let (r_true_eci, v_true_eci) = mission.earth_rotation.ecef_to_eci(
             self.t_s,
-            &Vector3::new(nav_x[0], nav_x[1], nav_x[2]),
-            &Vector3::new(nav_x[3], nav_x[4], nav_x[5]),
+            &Vector3::new(self.x[0], self.x[1], self.x[2]),
+            &Vector3::new(self.x[3], self.x[4], self.x[5]),
         );
+        let (r_eci, v_eci) = match &self.navigation {
+            Some(nav) => (r_true_eci + nav.dr_eci_m, v_true_eci + nav.dv_eci_mps),
+            None => (r_true_eci, v_true_eci),
+        };
         let point = crate::dynamics::derivative(&self.context(), self.t_s, &self.x);
         let solved = self.arcs_ahead(law.predictor_step_s).and_then(|mut arcs| {
             let mass_kg = point
