@@ -103,7 +103,19 @@ fn linear_tangent_solution(goal: Goal) -> (f64, f64, f64) {
 }
 
 fn guided(goal: Goal) -> (Mission, Flight) {
+    let m = guided_mission(goal, "");
+    let f = fly(&m, FlightOptions { dof: Dof::Three });
+    (m, f)
+}
+
+/// The fixture aimed at `goal`, with `control` (TOML of a `[vehicle.stage.control]` table,
+/// or nothing) after its engine.
+fn guided_mission(goal: Goal, control: &str) -> Mission {
     let text = std::fs::read_to_string(fixture("flat_guided.toml")).unwrap();
+    let text = text.replace(
+        "[vehicle.payload]",
+        &format!("{control}\n[vehicle.payload]"),
+    );
     let text = text.replace(
         "altitude_km = 120.0, speed_mps = 4000.0",
         &format!(
@@ -112,9 +124,7 @@ fn guided(goal: Goal) -> (Mission, Flight) {
             goal.speed_mps
         ),
     );
-    let m = Mission::from_toml_str(&text, "flat_guided.toml", FileSource::Embedded).unwrap();
-    let f = fly(&m, FlightOptions { dof: Dof::Three });
-    (m, f)
+    Mission::from_toml_str(&text, "flat_guided.toml", FileSource::Embedded).unwrap()
 }
 
 /// The row just after the top stage's cutoff, and the event's propellant left.
@@ -216,6 +226,39 @@ fn val_guidance_flies_the_linear_tangent_law_to_the_target() {
 }
 
 #[test]
+fn in_6dof_the_autopilot_tracks_the_turning_command_to_the_target() {
+    // A gimballed engine (±5°, 20°/s). Guidance's command turns (tan θ linear in time), and
+    // the autopilot is given its rate: a PD loop on the attitude alone would lag a turn at
+    // rate ω by 2ζω/ω_n (0.53 s at ω_n = 3 rad/s, ζ = 0.8), cutting off 0.4 m/s off the
+    // vertical speed; with the rate it tracks, and the cutoff is on target.
+    let goal = Goal {
+        height_m: 120_000.0,
+        speed_mps: 4_000.0,
+    };
+    let control = "[vehicle.stage.control]\ntvc = \"tvc\"\ntvc_max_deg = 5.0\ntvc_rate_max_deg_s = 20.0\nrcs_torque_max_nm = 0.0\n";
+    let f = fly(
+        &guided_mission(goal, control),
+        FlightOptions { dof: Dof::Six },
+    );
+    assert_eq!(f.status, FlightStatus::Ended, "{:?}", f.status);
+    let report = f.guidance.as_ref().expect("a guidance report");
+    assert!(report.cut_off_on_target, "{report:?}");
+    let (row, left_kg) = at_cutoff(&f);
+    let (up, v) = (row.state.r_ecef.x, row.v_inertial_ecef);
+    println!(
+        "6DOF cutoff at {:.4} s: height {up:.3} m, vertical {:.4} m/s, horizontal {:.4} m/s, {left_kg:.2} kg left",
+        row.t_s, v.x, v.z
+    );
+    assert!((up - goal.height_m).abs() < 1.0, "height {up}");
+    assert!(v.x.abs() < 0.2, "vertical speed {}", v.x);
+    assert!(
+        (v.z - goal.speed_mps).abs() < 0.01,
+        "horizontal speed {}",
+        v.z
+    );
+}
+
+#[test]
 fn val_guidance_names_the_propellant_a_target_out_of_reach_needs() {
     // 6,000 m/s needs more than the stage's 5,000 kg: guidance flies the optimal law to
     // depletion and reports what it lacked, the analytic problem's burn beyond it.
@@ -277,4 +320,23 @@ fn guidance_that_finds_no_steering_stops_the_flight_with_its_reason() {
             "stopped where guidance failed"
         );
     }
+}
+
+#[test]
+fn a_guided_ignition_of_a_liquid_top_stage_is_refused_by_key() {
+    let text = std::fs::read_to_string(fixture("flat_guided.toml"))
+        .unwrap()
+        .replace(
+            "speed_mps = 4000.0 }",
+            "speed_mps = 4000.0, top_ignition = \"guided\" }",
+        );
+    let e = Mission::from_toml_str(&text, "liquid.toml", FileSource::Embedded).unwrap_err();
+    let message = e.to_string();
+    println!("{message}");
+    assert!(message.contains("liquid.toml"), "{message}");
+    assert!(
+        message.contains("flight.steering[0].law.top_ignition"),
+        "{message}"
+    );
+    assert!(message.contains("not solid"), "{message}");
 }

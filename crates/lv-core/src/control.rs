@@ -39,8 +39,8 @@ pub fn attitude_error_body(q_cmd_from_ecef: &Quaternion, q_body_from_ecef: &Quat
     -(q_cmd_from_ecef * q_body_from_ecef.inverse()).scaled_axis()
 }
 
-/// Effector commands for attitude error `error_rad` and body rate relative to the Earth
-/// `rate_rad_s` (both body axes), with inertia `inertia_kg_m2` about the cg, thrust
+/// Effector commands for attitude error `error_rad` and rate error `rate_rad_s` (the body
+/// rate relative to the Earth less the command's where its law gives a rate; both body axes), with inertia `inertia_kg_m2` about the cg, thrust
 /// `thrust_n` acting `lever_m` aft of the cg, and the fins' authority `fins` if any.
 #[allow(clippy::too_many_arguments)]
 pub fn effector_command(

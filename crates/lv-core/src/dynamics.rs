@@ -651,6 +651,11 @@ fn evaluate(
     if let Some(s) = rigid {
         // In 6DOF the attitude flown is the state's, so `c_body_ecef` is its DCM.
         let w_rel = s.w_body_rad_s - c_body_ecef * omega_e;
+        // The autopilot damps the rate relative to the command's, where the law gives one.
+        let w_error = match ctx.guidance.command_rate_ecef(ctx.mode, t_s) {
+            Some(w_cmd_ecef) => w_rel - c_body_ecef * w_cmd_ecef,
+            None => w_rel,
+        };
         let j: &Matrix3 = &mass.inertia_cg_kg_m2;
         let authority = fins.map(|(f, c)| FinAuthority {
             moment_per_rad: f.moment_per_rad(&c, qbar_pa, &mass.cg_body_m),
@@ -661,7 +666,7 @@ fn evaluate(
             &limits,
             authority.as_ref(),
             &attitude_error_body(&q_cmd, &s.q_body_from_ecef),
-            &w_rel,
+            &w_error,
             j,
             thrust_n,
             mass.cg_body_m.x - x_nozzle_m,

@@ -433,6 +433,8 @@ enum Scheduled {
     Separation(usize),
     /// The next closed-loop guidance cycle.
     GuidanceCycle,
+    /// Stage k lights where closed-loop guidance chose (before its planned ignition).
+    GuidedIgnition(usize),
     End,
 }
 
@@ -1583,6 +1585,14 @@ impl<'m> Simulation<'m> {
         if self.closed_loop.is_some() {
             return;
         }
+        let phase = &self.mission.flight.steering[i];
+        // Flown open loop (`flight.guidance_loop = "open"`): the closed-loop phase is not
+        // flown, the phase before it flies on.
+        if matches!(phase.law, SteeringLaw::ClosedLoop(_))
+            && self.mission.flight.guidance_loop == crate::model::GuidanceLoop::Open
+        {
+            return;
+        }
         // The attitude flown now: the 6DOF state's, or in 3DOF the law's command (the
         // 3DOF state carries no attitude of its own).
         let q = crate::dynamics::derivative(&self.context(), self.t_s, &self.x).map_or(
@@ -1699,7 +1709,9 @@ impl<'m> Simulation<'m> {
     /// (or hold it to the cutoff); without a solution fly the last one on, and stop the
     /// flight (`guidance_failed`) at the first cycle or after several failing running.
     fn guidance_cycle(&mut self) {
-        use crate::closed_loop::{Geometry, Model, Problem, TopStageEnd, Unknowns};
+        use crate::closed_loop::{
+            Geometry, IgnitionWindow, Model, Problem, TopIgnition, TopStageEnd, Unknowns,
+        };
         let Some(run) = self.closed_loop.clone() else {
             return;
         };
@@ -1739,6 +1751,15 @@ impl<'m> Simulation<'m> {
                 Some(_) => TopStageEnd::Depletion,
                 None => TopStageEnd::Cutoff,
             };
+            // Where guidance chooses the top stage's ignition (not lit yet, after a coast):
+            // between the coast's start and the planned ignition.
+            let n = arcs.len();
+            let ignition_window =
+                (law.top_ignition == TopIgnition::Guided && n >= 2 && arcs[n - 2].burn.is_none())
+                    .then(|| IgnitionWindow {
+                        earliest_s: arcs[n - 2].start_s,
+                        latest_s: arcs[n - 1].start_s,
+                    });
             let mut problem = Problem {
                 model: Model {
                     gravity: &mission.gravity,
@@ -1748,6 +1769,7 @@ impl<'m> Simulation<'m> {
                 target: law.target,
                 launch_plane: self.guidance.launch_plane(),
                 arcs: Vec::new(),
+                ignition_window,
                 last_available_s,
                 top_end,
                 now_s: self.t_s,
@@ -1769,7 +1791,8 @@ impl<'m> Simulation<'m> {
                         lr.x,
                         lr.y,
                         lr.z,
-                        prev.cutoff_s - last_start_s,
+                        // The burn's length (from the ignition guidance chose, or the planned).
+                        prev.cutoff_s - prev.ignition_s.unwrap_or(last_start_s),
                     ])
                 }
                 None => {
@@ -1805,6 +1828,16 @@ impl<'m> Simulation<'m> {
                 self.mode = GuidanceMode::ClosedLoop {
                     steering: self.flown_steering(&solution.steering),
                 };
+                // The top stage lights where guidance chose, or as planned.
+                self.schedule
+                    .retain(|e| !matches!(e.1, Scheduled::GuidedIgnition(_)));
+                if let Some(t) = solution.ignition_s {
+                    let top = self.mission.vehicle.stages.len() - 1;
+                    let t = t.max(self.t_s);
+                    let at = self.schedule.partition_point(|e| e.0 <= t);
+                    self.schedule
+                        .insert(at, (t, Scheduled::GuidedIgnition(top)));
+                }
                 let top_burning = self
                     .active
                     .filter(|_| self.active_burning)
@@ -1837,7 +1870,15 @@ impl<'m> Simulation<'m> {
                         self.cut_off(k);
                     }
                 } else {
-                    self.schedule_guidance_cycle(self.t_s + law.cycle_s);
+                    // The next cycle, or the guided ignition if it comes before the cycle
+                    // after (the cycle then follows it at once, solving for the burn): no
+                    // cycle chooses an ignition a fraction of a second ahead.
+                    let next = self.t_s + law.cycle_s;
+                    let next = match solution.ignition_s {
+                        Some(t) if t > self.t_s && t < next + 0.5 * law.cycle_s => t,
+                        _ => next,
+                    };
+                    self.schedule_guidance_cycle(next);
                 }
             }
             Err(e) => {
@@ -1939,6 +1980,12 @@ impl<'m> Simulation<'m> {
             }
             Scheduled::Steering(i) => self.start_steering(i),
             Scheduled::Ignition(k) => self.ignite(k),
+            Scheduled::GuidedIgnition(k) => {
+                // Instead of the planned ignition.
+                self.schedule
+                    .retain(|e| !matches!(e.1, Scheduled::Ignition(j) if j == k));
+                self.ignite(k);
+            }
             Scheduled::Burnout(k) => {
                 let stage = StageNumber::of_index(k);
                 let event = match self.burn_of(k) {

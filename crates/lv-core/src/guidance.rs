@@ -410,6 +410,20 @@ impl Guidance {
         }
     }
 
+    /// The angular velocity of the commanded attitude relative to the Earth, ECEF axes,
+    /// rad/s, where the law gives it: closed-loop guidance's command turns at its steering's
+    /// rate less the Earth's, which the autopilot then tracks without lag. `None` for the
+    /// attitude programs, whose command the autopilot follows as an attitude alone.
+    pub fn command_rate_ecef(&self, mode: &GuidanceMode, t_s: f64) -> Option<Vector3> {
+        match mode {
+            GuidanceMode::ClosedLoop { steering } => Some(
+                self.earth.dcm_ecef_from_eci(t_s) * steering.turn_rate_eci(t_s)
+                    - self.earth.omega_ecef(),
+            ),
+            _ => None,
+        }
+    }
+
     /// Attitude at `pitch_rad` above the local horizontal, headed so that the inertial
     /// velocity turns onto the heading that gives the target inclination at the current
     /// latitude (cos i = cos φ sin ψ); the node is left free. Without a target, the launch

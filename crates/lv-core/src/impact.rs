@@ -158,6 +158,7 @@ pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
             fairing_jettison: None,
             steering: Vec::new(),
             restarts: Vec::new(),
+            guidance_loop: Default::default(),
             separation_after_burnout_s: vec![None],
         },
         integrator,

@@ -296,6 +296,18 @@ pub struct FlightPlan {
     /// comes before the ignition of the stage above (`None`: it separates at that
     /// ignition); one entry per stage, the top stage's `None`.
     pub separation_after_burnout_s: Vec<Option<f64>>,
+    /// Whether the closed-loop phases fly.
+    pub guidance_loop: GuidanceLoop,
+}
+
+/// Whether a flight plan's closed-loop steering phases fly (`flight.guidance_loop`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GuidanceLoop {
+    /// They fly.
+    #[default]
+    Closed,
+    /// They are not flown: the open-loop phases fly in their place.
+    Open,
 }
 
 /// A later burn of the top stage (a liquid one): when it lights after the previous

@@ -662,6 +662,10 @@ impl KeyPath {
     /// Adds the numeric field `value` at a path whose last key is missing from an existing
     /// table.
     fn insert(&self, doc: &mut Value, value: f64) -> Result<(), ParamError> {
+        self.insert_value(doc, Value::Float(value))
+    }
+
+    fn insert_value(&self, doc: &mut Value, value: Value) -> Result<(), ParamError> {
         let missing = || ParamError::new(&self.to_string(), "no such key in the mission");
         let Some((KeySegment::Key(last), parent)) = self.0.split_last() else {
             return Err(missing());
@@ -670,8 +674,28 @@ impl KeyPath {
             .existing_mut(doc)?
             .as_table_mut()
             .ok_or_else(missing)?;
-        table.insert(last.clone(), Value::Float(value));
+        table.insert(last.clone(), value);
         Ok(())
+    }
+
+    /// The text the loader takes for this mode when the file leaves it out (its table
+    /// being there), for the modes a study compares: `flight.guidance_loop` (`closed`) and
+    /// a closed-loop law's `top_ignition` (`planned`). So `--set flight.guidance_loop=open`
+    /// works on any file.
+    pub fn omitted_text(&self, doc: &Value) -> Option<&'static str> {
+        self.parent_table(doc)?;
+        let path = self.to_string();
+        if path == "flight.guidance_loop" {
+            return Some("closed");
+        }
+        let law = KeyPath(self.0[..self.0.len() - 1].to_vec());
+        let closed_loop = law
+            .get(doc)
+            .and_then(|l| l.get("type"))
+            .and_then(Value::as_str)
+            == Some("closed_loop");
+        (path.starts_with("flight.steering[") && path.ends_with(".law.top_ignition") && closed_loop)
+            .then_some("planned")
     }
 
     /// The value the loader takes for this field when the file leaves it out (its table
@@ -713,8 +737,12 @@ impl KeyPath {
         Ok(())
     }
 
-    /// Sets an existing text field (a mode such as `flight.ignition[2].trigger`) to `text`.
+    /// Sets a text field (a mode such as `flight.ignition[2].trigger`) to `text`: an existing
+    /// one, or a mode the file leaves out at its [`KeyPath::omitted_text`] (added to its table).
     pub fn set_text(&self, doc: &mut Value, text: &str) -> Result<(), ParamError> {
+        if self.get(doc).is_none() && self.omitted_text(doc).is_some() {
+            return self.insert_value(doc, Value::String(text.to_string()));
+        }
         let v = self.existing_mut(doc)?;
         if !v.is_str() {
             return Err(ParamError::new(&self.to_string(), "not a text field"));

@@ -64,6 +64,18 @@ pub fn ignition_rules(m: &lv_core::mission::Mission) -> String {
                     None => format!("stage {stage}: {delay_s} s after burnout"),
                 },
             };
+            let top = m.vehicle.is_last(stage);
+            let closed = m.flight.guidance_loop == lv_core::model::GuidanceLoop::Closed;
+            let guided = closed
+                && m.flight.steering.iter().any(|p| {
+                    matches!(p.law, lv_core::mission::SteeringLaw::ClosedLoop(l)
+                    if l.top_ignition == lv_core::closed_loop::TopIgnition::Guided)
+                });
+            let line = if top && guided {
+                format!("{line} at the latest (guidance may light it earlier)")
+            } else {
+                line
+            };
             let separation = stage.below().and_then(|below| {
                 Some((below, m.flight.separation_after_burnout_s[below.index()]?))
             });

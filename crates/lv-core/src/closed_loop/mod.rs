@@ -67,6 +67,32 @@ pub struct ClosedLoopLaw {
     pub predictor_step_s: f64,
     /// The target.
     pub target: GuidanceTarget,
+    /// When a solid top stage lights.
+    pub top_ignition: TopIgnition,
+}
+
+/// When a solid top stage after a coast lights, under closed-loop guidance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TopIgnition {
+    /// When the flight plan says.
+    #[default]
+    Planned,
+    /// No later than planned, and earlier (down to the burnout of the stage below) where the
+    /// energy to spare allows: guidance lights the motor at the time from which the optimal
+    /// steering's burn to the target is the motor's whole burn, so that the spare energy is
+    /// spent on the way (a burn started before the coast's apogee costs more) rather than by
+    /// steering off the optimum.
+    Guided,
+}
+
+/// The times between which guidance may light the top stage ([`TopIgnition::Guided`]),
+/// s (mission time).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IgnitionWindow {
+    /// The earliest: the stage below's burnout, or now.
+    pub earliest_s: f64,
+    /// The latest: the planned ignition.
+    pub latest_s: f64,
 }
 
 /// How height and the vertical are measured.
@@ -128,6 +154,19 @@ impl Steering {
     pub fn direction_eci(&self, t_s: f64) -> Vector3 {
         (self.lambda_v_eci - self.lambda_r_eci * (t_s - self.t_ref_s)).normalize()
     }
+
+    /// The angular velocity at `t_s` at which the thrust direction turns, ECI axes, rad/s:
+    /// u × u' for u = λ/|λ|, λ = λ_v − λ_r (t − t_ref), λ' = −λ_r (perpendicular to u).
+    pub fn turn_rate_eci(&self, t_s: f64) -> Vector3 {
+        let lambda = self.lambda_v_eci - self.lambda_r_eci * (t_s - self.t_ref_s);
+        let n = lambda.norm();
+        if n == 0.0 {
+            return Vector3::zeros();
+        }
+        let u = lambda / n;
+        // u' = (λ' − u (u·λ')) / |λ|, and u × u (u·λ') = 0.
+        -u.cross(&self.lambda_r_eci) / n
+    }
 }
 
 /// One guidance problem: from now, over the arcs ahead, to the target.
@@ -143,6 +182,9 @@ pub struct Problem<'m> {
     pub launch_plane: FixedPlane,
     /// The arcs ahead; the last is the top stage's burn, whose length is an unknown.
     pub arcs: Vec<Arc<'m>>,
+    /// Where guidance chooses a solid top stage's ignition: the window, the arc before the
+    /// top stage's burn being the coast to it (its planned ignition, the window's latest).
+    pub ignition_window: Option<IgnitionWindow>,
     /// The top stage's burn length its propellant allows, from the last arc's start, s.
     pub last_available_s: f64,
     /// How the top stage's burn ends.
@@ -171,11 +213,14 @@ pub enum TopStageEnd {
 }
 
 /// Which set of equations a Newton solve works on: the last equation is the along-track
-/// transversality (free burn) or the burn length fixed at this many seconds.
+/// transversality (free burn) or the burn length fixed at this many seconds; or the
+/// transversality with the burn the motor's whole and its ignition the last unknown (its
+/// delay after the window's earliest, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Equations {
     Optimal,
     Burn(f64),
+    Ignition,
 }
 
 /// The work of one guidance solve, over all its Newton solves.
@@ -187,6 +232,8 @@ struct Tally {
     spare_propellant_kg: Option<f64>,
     /// See [`Solution::surplus_s`].
     surplus_s: f64,
+    /// See [`Solution::ignition_s`].
+    ignition_s: Option<f64>,
 }
 
 /// A converged solution.
@@ -215,6 +262,9 @@ pub struct Solution {
     /// the solution and this is the burn it leaves over, whose energy the flight cannot
     /// spend.
     pub surplus_s: f64,
+    /// Where guidance chose the top stage's ignition ([`TopIgnition::Guided`], before it
+    /// lit): the time to light it, s (mission time); `None`: as planned.
+    pub ignition_s: Option<f64>,
     /// Newton iterations.
     pub iterations: u32,
     /// Predictions flown.
@@ -254,6 +304,8 @@ pub struct SolverMemory {
     depletion: bool,
     /// The last cycle found no held burn in the fold's band and flew the optimal law.
     fold_band: bool,
+    /// The last cycle chose the top stage's ignition: this time, s.
+    ignition_s: Option<f64>,
 }
 
 /// The unknowns: λ_v (3), λ_r (3), the last arc's length (s).
@@ -301,8 +353,25 @@ impl Problem<'_> {
         self.arcs.last().map_or(self.now_s, |a| a.start_s)
     }
 
-    /// Flies the unknowns `z`: the cutoff state.
-    fn predict(&self, z: &Unknowns) -> Predicted {
+    /// The top stage's burn length at `z` under `eq`, s.
+    fn burn_s(&self, z: &Unknowns, eq: Equations) -> f64 {
+        match eq {
+            Equations::Ignition => self.last_available_s,
+            Equations::Optimal | Equations::Burn(_) => z[6],
+        }
+    }
+
+    /// The top stage's ignition at `z` under `eq`, s: the planned one, or the window's
+    /// earliest plus the delay `z[6]`.
+    fn ignition_at_s(&self, z: &Unknowns, eq: Equations) -> f64 {
+        match (eq, self.ignition_window) {
+            (Equations::Ignition, Some(w)) => w.earliest_s + z[6].max(0.0),
+            _ => self.last_start_s(),
+        }
+    }
+
+    /// Flies the unknowns `z` of `eq`: the cutoff state.
+    fn predict(&self, z: &Unknowns, eq: Equations) -> Predicted {
         let start = Predicted {
             r_eci: self.r_eci,
             v_eci: self.v_eci,
@@ -310,13 +379,27 @@ impl Problem<'_> {
             lambda_v_eci: Vector3::new(z[0], z[1], z[2]),
             lambda_r_eci: Vector3::new(z[3], z[4], z[5]),
         };
-        let last_end = self.last_start_s() + z[6].max(0.0);
-        self.model.fly(&start, self.now_s, &self.arcs, last_end)
+        if eq != Equations::Ignition {
+            let last_end = self.last_start_s() + z[6].max(0.0);
+            return self.model.fly(&start, self.now_s, &self.arcs, last_end);
+        }
+        // The coast to the top stage ends at the ignition tried, and the motor's whole burn
+        // follows; the coast keeps its steps (the end state smooth in the ignition).
+        let ignition_s = self.ignition_at_s(z, eq);
+        let mut arcs = self.arcs.clone();
+        let n = arcs.len();
+        arcs[n - 2].end_s = ignition_s;
+        let end_s = ignition_s + self.last_available_s;
+        let top = &mut arcs[n - 1];
+        top.start_s = ignition_s;
+        top.end_s = end_s;
+        top.burn = top.burn.map(|(p, _)| (p, ignition_s));
+        self.model.fly(&start, self.now_s, &arcs, end_s)
     }
 
     /// The equations at `z`, each divided by its tolerance, and the cutoff state.
     fn residuals(&self, z: &Unknowns, eq: Equations) -> (SVector<f64, 7>, Predicted) {
-        let p = self.predict(z);
+        let p = self.predict(z, eq);
         let t = &self.target;
         let (r, v) = (p.r_eci, p.v_eci);
         let up = self.geometry.up(&r);
@@ -324,7 +407,7 @@ impl Problem<'_> {
         let (lr_f, lv_f) = (p.lambda_r_eci, p.lambda_v_eci);
         let speed = v.norm();
         // λ·δx over a variation of the final state, made dimensionless.
-        let t_scale = z[6].abs().max(10.0);
+        let t_scale = self.burn_s(z, eq).abs().max(10.0);
         let transversality = |dr: Vector3, dv: Vector3| {
             (lr_f.dot(&dr) + lv_f.dot(&dv))
                 / (lr_f.norm() * dr.norm() + lv_f.norm() * (dv.norm() + dr.norm() / t_scale))
@@ -351,11 +434,11 @@ impl Problem<'_> {
         }
         f[6] = match (eq, self.geometry) {
             (Equations::Burn(burn_s), _) => (z[6] - burn_s) * (TOLERANCE[6] / BURN_TOLERANCE_S),
-            (Equations::Optimal, Geometry::Round { .. }) => {
+            (Equations::Optimal | Equations::Ignition, Geometry::Round { .. }) => {
                 let n = h.normalize();
                 transversality(n.cross(&r), n.cross(&v))
             }
-            (Equations::Optimal, Geometry::Flat { .. }) => {
+            (Equations::Optimal | Equations::Ignition, Geometry::Flat { .. }) => {
                 let n = match t.plane {
                     TargetPlane::Launch => self.launch_plane.normal_eci,
                     TargetPlane::Inclination { .. } => h.normalize(),
@@ -447,6 +530,21 @@ impl Problem<'_> {
         tally: &mut Tally,
     ) -> Result<(Unknowns, Predicted), GuidanceError> {
         let available_s = self.last_available_s;
+        // The last cycle's ignition, solved again from its solution (with the last
+        // Jacobian, then a fresh one): once the flight is shaped for an early ignition the
+        // planned one may be out of reach, so the branch is not given up lightly.
+        if let (Some(w), Some(t)) = (self.ignition_window, memory.ignition_s) {
+            let mut start = *z0;
+            start[6] = (t - w.earliest_s).max(0.0);
+            if let Ok(done) = self.newton_ignition(&start, memory, tally) {
+                return Ok(done);
+            }
+            let mut fresh = SolverMemory::default();
+            if let Ok(done) = self.newton_ignition(&start, &mut fresh, tally) {
+                *memory = fresh;
+                return Ok(done);
+            }
+        }
         if memory.depletion {
             if let Ok(done) = self.newton(z0, memory, Equations::Burn(available_s), tally) {
                 return Ok(done);
@@ -470,17 +568,29 @@ impl Problem<'_> {
             // equations can resolve at the fold.
             return Ok((z, p));
         }
+        tally.spare_propellant_kg = self.arcs.last().and_then(|last| {
+            let (p, ignition_s) = last.burn?;
+            let burned_kg = |t_s: f64| p.propellant_burned_kg(t_s - ignition_s);
+            Some(burned_kg(last.end_s) - burned_kg(last.start_s + z[6]))
+        });
+        // Where guidance chooses the ignition: earlier, so that the optimal steering's burn
+        // is the motor's whole (no fold there: the burn needed falls steadily as the
+        // ignition moves later, toward the coast's apogee).
+        if let Some(w) = self.ignition_window {
+            let mut start = z;
+            start[6] = w.latest_s - w.earliest_s;
+            let mut fresh = SolverMemory::default();
+            if let Ok(done) = self.newton_ignition(&start, &mut fresh, tally) {
+                *memory = fresh;
+                return Ok(done);
+            }
+        }
         let in_band = surplus_s <= FOLD_BAND_S;
         if in_band && fold_band {
             memory.fold_band = true;
             tally.surplus_s = surplus_s;
             return Ok((z, p));
         }
-        tally.spare_propellant_kg = self.arcs.last().and_then(|last| {
-            let (p, ignition_s) = last.burn?;
-            let burned_kg = |t_s: f64| p.propellant_burned_kg(t_s - ignition_s);
-            Some(burned_kg(last.end_s) - burned_kg(last.start_s + z[6]))
-        });
         let eq = Equations::Burn(available_s);
         let mut start = z;
         start[6] = available_s;
@@ -531,6 +641,37 @@ impl Problem<'_> {
         Ok((z, p))
     }
 
+    /// Newton's method on the ignition's equations from `z0`: the solution where its
+    /// ignition is within the window, which `memory` then remembers.
+    fn newton_ignition(
+        &self,
+        z0: &Unknowns,
+        memory: &mut SolverMemory,
+        tally: &mut Tally,
+    ) -> Result<(Unknowns, Predicted), GuidanceError> {
+        let w = self
+            .ignition_window
+            .ok_or_else(|| GuidanceError::Unsupported("no ignition window".into()))?;
+        let (z, p) = self.newton(z0, memory, Equations::Ignition, tally)?;
+        let ignition_s = self.ignition_at_s(&z, Equations::Ignition);
+        // Later than planned is outside the window (the planned ignition is then the
+        // solution, short of energy); the delay is kept positive, so a root before the
+        // earliest does not converge.
+        if ignition_s > w.latest_s {
+            *memory = SolverMemory::default();
+            return Err(GuidanceError::NoConvergence {
+                iterations: 0,
+                worst: format!(
+                    "the top stage's ignition at {ignition_s:.3} s is after the planned {:.3} s",
+                    w.latest_s
+                ),
+            });
+        }
+        memory.ignition_s = Some(ignition_s);
+        tally.ignition_s = Some(ignition_s);
+        Ok((z, p))
+    }
+
     /// Newton's method from `z0` on `eq`, with the Jacobian of `memory` updated by
     /// Broyden's rule while it serves and taken again by forward differences when it does
     /// not: the unknowns and the cutoff state.
@@ -541,7 +682,7 @@ impl Problem<'_> {
         eq: Equations,
         tally: &mut Tally,
     ) -> Result<(Unknowns, Predicted), GuidanceError> {
-        let mut z = normalized(z0);
+        let mut z = normalized(z0, eq);
         let (mut f, mut p) = self.residuals(&z, eq);
         tally.predictions += 1;
         let mut jacobian = memory.jacobian;
@@ -578,7 +719,7 @@ impl Problem<'_> {
             let mut alpha = (0.3 / turn).min(0.25 / stretch).min(1.0);
             let mut accepted = None;
             for _ in 0..12 {
-                let trial = normalized(&(z + alpha * step));
+                let trial = normalized(&(z + alpha * step), eq);
                 let (ft, pt) = self.residuals(&trial, eq);
                 tally.predictions += 1;
                 if ft.norm_squared() < merit {
@@ -613,14 +754,18 @@ impl Problem<'_> {
     /// The solution at the converged `z` (its cutoff state `p`) after the work in `tally`.
     fn finish(&self, z: &Unknowns, p: &Predicted, tally: Tally) -> Result<Solution, GuidanceError> {
         let lv = Vector3::new(z[0], z[1], z[2]);
-        let cutoff_s = self.last_start_s() + z[6];
+        // A chosen ignition burns the motor's whole; otherwise z[6] is the burn.
+        let (cutoff_s, burn_s) = match tally.ignition_s {
+            Some(t) => (t + self.last_available_s, self.last_available_s),
+            None => (self.last_start_s() + z[6], z[6]),
+        };
         let height = self.geometry.height_m(&p.r_eci);
         let potential = self.model.gravity.potential_j_kg(&p.r_eci, height);
-        let shortfall_s = (z[6] - self.last_available_s).max(0.0);
+        let shortfall_s = (burn_s - self.last_available_s).max(0.0);
         let shortfall_kg = self
             .arcs
             .last()
-            .map_or(0.0, |last| beyond_propellant_kg(last, z[6]));
+            .map_or(0.0, |last| beyond_propellant_kg(last, burn_s));
         // A burn beyond the propellant is the top stage's rates held on (or a solid's curve
         // stretched): past half the mass left at depletion, the shortfall is no longer a
         // measure of anything.
@@ -644,6 +789,7 @@ impl Problem<'_> {
             shortfall_kg,
             spare_propellant_kg: tally.spare_propellant_kg,
             surplus_s: tally.surplus_s,
+            ignition_s: tally.ignition_s,
             iterations: tally.iterations,
             predictions: tally.predictions,
         })
@@ -651,7 +797,7 @@ impl Problem<'_> {
 
     /// The scaled Jacobian by forward differences at `z` (where the residuals are `f`).
     fn jacobian(&self, z: &Unknowns, f: &SVector<f64, 7>, eq: Equations) -> SMatrix<f64, 7, 7> {
-        let t_scale = z[6].abs().max(10.0);
+        let t_scale = self.burn_s(z, eq).abs().max(10.0);
         let mut j = SMatrix::<f64, 7, 7>::zeros();
         for k in 0..7 {
             let h = match k {
@@ -677,8 +823,8 @@ impl Problem<'_> {
 }
 
 /// `z` with |λ_v| = 1 (λ_v and λ_r divided by |λ_v|: the same steering, since only their
-/// ratio steers) and a burn of positive length.
-fn normalized(z: &Unknowns) -> Unknowns {
+/// ratio steers) and a burn of positive length (an ignition delay not negative).
+fn normalized(z: &Unknowns, eq: Equations) -> Unknowns {
     let n = Vector3::new(z[0], z[1], z[2]).norm();
     let mut out = *z;
     if n > 0.0 {
@@ -686,7 +832,10 @@ fn normalized(z: &Unknowns) -> Unknowns {
             out[k] /= n;
         }
     }
-    out[6] = out[6].max(1e-3);
+    out[6] = match eq {
+        Equations::Ignition => out[6].max(0.0),
+        Equations::Optimal | Equations::Burn(_) => out[6].max(1e-3),
+    };
     out
 }
 
@@ -720,5 +869,33 @@ impl GuidanceReport {
     /// The propellant the last solution lacked to reach the target, kg (0: within reach).
     pub fn shortfall_kg(&self) -> f64 {
         self.last.map_or(0.0, |s| s.shortfall_kg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_turn_rate_is_the_thrust_direction_s_derivative() {
+        let s = Steering {
+            t_ref_s: 100.0,
+            lambda_v_eci: Vector3::new(0.6, 0.8, 0.0),
+            lambda_r_eci: Vector3::new(0.004, -0.002, 0.003),
+        };
+        for t in [100.0, 130.0, 190.0] {
+            let (u, w) = (s.direction_eci(t), s.turn_rate_eci(t));
+            // Central differences of the unit direction against u' = ω × u.
+            let h = 1e-3;
+            let du = (s.direction_eci(t + h) - s.direction_eci(t - h)) / (2.0 * h);
+            assert!(
+                (du - w.cross(&u)).norm() < 1e-9 * du.norm().max(1e-6),
+                "{t}"
+            );
+            assert!(
+                w.dot(&u).abs() < 1e-15,
+                "{t}: no turn about the thrust axis"
+            );
+        }
     }
 }

@@ -716,6 +716,22 @@ pub struct FlightConfig {
     /// `[[flight.restart]]`: the top stage's later burns, in order.
     #[serde(default)]
     pub restart: Vec<RestartConfig>,
+    /// `closed` (default): the `closed_loop` steering phases fly; `open`: they are not
+    /// flown (the phases they would stand in for fly instead, `[navigation]` unused), the
+    /// same file and cases flown open loop.
+    #[serde(default)]
+    pub guidance_loop: GuidanceLoopConfig,
+}
+
+/// `flight.guidance_loop`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GuidanceLoopConfig {
+    /// The closed-loop phases fly.
+    #[default]
+    Closed,
+    /// They do not.
+    Open,
 }
 
 /// `[[flight.restart]]`: a later burn of the top (liquid) stage.
@@ -957,7 +973,22 @@ pub enum SteeringLawConfig {
         flight_path_deg: Option<f64>,
         /// Inclination of the plane at cutoff, deg, the node free (round planets).
         inclination_deg: Option<f64>,
+        /// When a solid top stage after a coast lights: `planned` (default) or `guided`
+        /// (no later than planned, earlier where its energy to spare allows).
+        #[serde(default)]
+        top_ignition: TopIgnitionConfig,
     },
+}
+
+/// `top_ignition` of a `closed_loop` law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TopIgnitionConfig {
+    /// When the flight plan says.
+    #[default]
+    Planned,
+    /// Chosen by guidance, no later than planned.
+    Guided,
 }
 
 fn default_guidance_cycle_s() -> f64 {

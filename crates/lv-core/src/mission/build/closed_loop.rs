@@ -2,11 +2,12 @@
 //! perigee) and what the guidance needs of the vehicle and the planet.
 
 use super::Checker;
-use crate::closed_loop::{ClosedLoopLaw, GuidanceTarget, TargetPlane};
+use crate::closed_loop::{ClosedLoopLaw, GuidanceTarget, TargetPlane, TopIgnition};
 use crate::environment::GravityModel;
 use crate::error::MissionError;
 use crate::frames::PlanetShape;
-use crate::model::Target;
+use crate::mission::config::TopIgnitionConfig;
+use crate::model::{IgnitionRule, Target};
 use crate::vehicle::Vehicle;
 
 /// What a closed-loop law is checked against.
@@ -18,6 +19,8 @@ pub(super) struct GuidanceContext<'a> {
     pub vehicle: &'a Vehicle,
     /// The flight plan has top-stage restarts.
     pub has_restarts: bool,
+    /// How the top stage lights (`None`: the bottom stage, at lift-off).
+    pub top_ignition_rule: Option<IgnitionRule>,
 }
 
 /// The settings of a `closed_loop` law as the file gives them.
@@ -29,6 +32,7 @@ pub(super) struct ClosedLoopSettings {
     pub speed_mps: Option<f64>,
     pub flight_path_deg: Option<f64>,
     pub inclination_deg: Option<f64>,
+    pub top_ignition: TopIgnitionConfig,
 }
 
 /// The law at `key` (`flight.steering[i].law`).
@@ -130,6 +134,31 @@ pub(super) fn build_closed_loop(
             89.0,
         )?
         .to_radians();
+    let top_ignition = match s.top_ignition {
+        TopIgnitionConfig::Planned => TopIgnition::Planned,
+        TopIgnitionConfig::Guided => {
+            let key = format!("{key}.top_ignition");
+            if top.propulsion.solid().is_none() {
+                return Err(ck.err(
+                    &key,
+                    format!(
+                        "a guided ignition spends a solid motor's energy to spare, but stage {n} ({}) is not solid (a liquid stage cuts off where guidance says)",
+                        top.name
+                    ),
+                ));
+            }
+            match ctx.top_ignition_rule {
+                Some(IgnitionRule::Clock { .. } | IgnitionRule::AfterBurnout { .. }) => {}
+                _ => {
+                    return Err(ck.err(
+                        &key,
+                        format!("a guided ignition needs stage {n} lit on the clock or after the burnout below (the planned ignition is the latest)"),
+                    ))
+                }
+            }
+            TopIgnition::Guided
+        }
+    };
     Ok(ClosedLoopLaw {
         cycle_s,
         hold_s,
@@ -143,5 +172,6 @@ pub(super) fn build_closed_loop(
                 None => TargetPlane::Launch,
             },
         },
+        top_ignition,
     })
 }

@@ -394,6 +394,7 @@ pub(super) fn build_flight(
                 speed_mps,
                 flight_path_deg,
                 inclination_deg,
+                top_ignition,
             } => SteeringLaw::ClosedLoop(super::closed_loop::build_closed_loop(
                 ck,
                 &format!("{key}.law"),
@@ -405,6 +406,7 @@ pub(super) fn build_flight(
                     speed_mps: *speed_mps,
                     flight_path_deg: *flight_path_deg,
                     inclination_deg: *inclination_deg,
+                    top_ignition: *top_ignition,
                 },
                 &super::closed_loop::GuidanceContext {
                     shape,
@@ -413,6 +415,7 @@ pub(super) fn build_flight(
                     target,
                     vehicle,
                     has_restarts: !f.restart.is_empty(),
+                    top_ignition_rule: ignition.last().copied().filter(|_| ignition.len() > 1),
                 },
             )?),
         };
@@ -434,6 +437,12 @@ pub(super) fn build_flight(
         steering,
         restarts,
         separation_after_burnout_s,
+        guidance_loop: match f.guidance_loop {
+            crate::mission::config::GuidanceLoopConfig::Closed => {
+                crate::model::GuidanceLoop::Closed
+            }
+            crate::mission::config::GuidanceLoopConfig::Open => crate::model::GuidanceLoop::Open,
+        },
     })
 }
 

@@ -324,6 +324,10 @@ fn build_navigation(
         .steering
         .iter()
         .any(|p| matches!(p.law, SteeringLaw::ClosedLoop(_)));
+    // Flown open loop on purpose (`flight.guidance_loop = "open"`), nothing navigates.
+    if flight.guidance_loop == crate::model::GuidanceLoop::Open {
+        return Ok(Default::default());
+    }
     if !errors.is_perfect() && !guided {
         return Err(ck.err(
             "navigation",
