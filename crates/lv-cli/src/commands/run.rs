@@ -131,7 +131,13 @@ fn print_summary(
     }
     if let Some(g) = &f.guidance {
         let surplus_s = g.last.map_or(0.0, |s| s.surplus_s);
+        let solid_top = m
+            .vehicle
+            .stages
+            .last()
+            .is_some_and(|s| s.propulsion.solid().is_some());
         let ending = match (g.cut_off_on_target, g.shortfall_kg()) {
+            (true, _) if solid_top => "burnt out on the target".to_string(),
             (true, _) => "cut off on the target's energy".to_string(),
             (false, s) if s > 0.0 => {
                 format!("out of reach: {s:.1} kg of propellant short, burnt to depletion")
@@ -147,11 +153,17 @@ fn print_summary(
             "guidance  phase {}: {} cycles ({} without a solution), {} predictions; {ending}",
             g.phase, g.cycles, g.failed_cycles, g.predictions
         )?;
-        if let Some(margin) = g.propellant_margin_kg {
-            writeln!(
+        match g.propellant_margin_kg {
+            Some(margin) if margin < 0.0 => writeln!(
+                out,
+                "margin    ran out: {:.2} kg of top-stage propellant short",
+                -margin
+            )?,
+            Some(margin) => writeln!(
                 out,
                 "margin    {margin:.2} kg of top-stage propellant to spare"
-            )?;
+            )?,
+            None => {}
         }
         if let Some(n) = &g.navigation_error {
             writeln!(
