@@ -340,3 +340,21 @@ fn a_guided_ignition_of_a_liquid_top_stage_is_refused_by_key() {
     );
     assert!(message.contains("not solid"), "{message}");
 }
+
+#[test]
+fn a_node_without_an_inclination_is_refused_by_key() {
+    let text = std::fs::read_to_string(fixture("flat_guided.toml"))
+        .unwrap()
+        .replace(
+            "speed_mps = 4000.0 }",
+            "speed_mps = 4000.0, node_deg = 30.0 }",
+        );
+    let e = Mission::from_toml_str(&text, "node.toml", FileSource::Embedded).unwrap_err();
+    let message = e.to_string();
+    println!("{message}");
+    assert!(
+        message.contains("flight.steering[0].law.node_deg"),
+        "{message}"
+    );
+    assert!(message.contains("inclination_deg"), "{message}");
+}

@@ -95,3 +95,81 @@ fn val_guidance_cuts_off_within_0p3_percent_of_the_optimum_mass_on_the_same_orbi
     assert!((g_ins.v_inertial_mps - o_ins.v_inertial_mps).abs() <= 0.1);
     assert!((ge.inclination_rad - oe.inclination_rad).abs().to_degrees() <= 0.01);
 }
+
+/// The guided fixture aimed at its `[target]` with the node fixed at `node_deg`.
+fn guided_to_node(node_deg: f64) -> Flight {
+    let mut value = common::vacuum_two_stage_closed_loop();
+    let stages = value["vehicle"]["stage"].as_array_mut().unwrap();
+    let engine = stages[1]["engine"].as_table_mut().unwrap();
+    assert!(engine.remove("cutoff").is_some());
+    let law = value["flight"]["steering"].as_array_mut().unwrap()[0]["law"]
+        .as_table_mut()
+        .unwrap();
+    // [target]'s perigee, as the law aims at without these: 400 km, circular, 10°.
+    law.insert("altitude_km".into(), 400.0.into());
+    law.insert("speed_mps".into(), 7668.560943331511.into());
+    law.insert("inclination_deg".into(), 10.0.into());
+    law.insert("node_deg".into(), node_deg.into());
+    let text = toml::to_string(&value).unwrap();
+    let m = MissionDocument::from_toml_str(&text, "node.toml", FileSource::Embedded)
+        .unwrap()
+        .build()
+        .unwrap();
+    fly(&m, FlightOptions { dof: Dof::Three })
+}
+
+#[test]
+fn val_a_fixed_node_is_reached_and_costs_quadratically_away_from_the_free_optimum() {
+    // With the node free, the node transversality makes the node the one that costs least:
+    // fixing the node there gives the same flight, and away from it the cost of turning the
+    // plane grows as the square of the offset (a stationary minimum: 4 times at twice the
+    // offset). Every node is reached.
+    let free = fly(
+        &guided_document().build().unwrap(),
+        FlightOptions { dof: Dof::Three },
+    );
+    let free_ins = describe("node free", &free);
+    let node_deg = free_ins.elements.raan_rad.to_degrees();
+    let m_free = mass_at_insertion_kg(&free);
+    let mut cost_kg = Vec::new();
+    for (offset_deg, what) in [
+        (0.0, "node fixed at the free one"),
+        (0.5, "node 0.5° on"),
+        (1.0, "node 1° on"),
+    ] {
+        let f = guided_to_node(node_deg + offset_deg);
+        assert!(f.status.ended_as_planned(), "{what}: {:?}", f.status);
+        let report = f.guidance.as_ref().expect("a guidance report");
+        assert!(report.cut_off_on_target, "{what}");
+        assert_eq!(report.failed_cycles, 0, "{what}");
+        let ins = describe(what, &f);
+        let e = &ins.elements;
+        let m = mass_at_insertion_kg(&f);
+        println!(
+            "{what}: node {:.6}° (aimed {:.6}°), {:.3} kg ({:+.3} kg)",
+            e.raan_rad.to_degrees(),
+            node_deg + offset_deg,
+            m,
+            m - m_free
+        );
+        assert!(
+            (e.raan_rad.to_degrees() - (node_deg + offset_deg)).abs() < 0.01,
+            "{what}: node"
+        );
+        assert!(
+            (e.inclination_rad.to_degrees() - 10.0).abs() < 0.01,
+            "{what}: inclination"
+        );
+        assert!((e.perigee_altitude_m() - 400e3).abs() < 100.0, "{what}");
+        assert!((e.apogee_altitude_m() - 400e3).abs() < 100.0, "{what}");
+        if offset_deg == 0.0 {
+            assert!(rel(m, m_free) < 1e-6, "{what}: {m} vs {m_free} kg");
+        } else {
+            assert!(m < m_free, "{what}: a plane turn costs propellant");
+            cost_kg.push(m_free - m);
+        }
+    }
+    let ratio = cost_kg[1] / cost_kg[0];
+    println!("cost at 1° / cost at 0.5°: {ratio:.3}");
+    assert!((ratio - 4.0).abs() < 0.4, "not quadratic: {ratio}");
+}

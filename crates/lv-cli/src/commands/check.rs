@@ -444,6 +444,14 @@ fn closed_loop_summary(law: &lv_core::closed_loop::ClosedLoopLaw) -> String {
             format!("inclination {:.4} deg", inclination_rad.to_degrees())
         }
         TargetPlane::Launch => "the launch plane".to_string(),
+        TargetPlane::Fixed { normal_eci } => {
+            let n = normal_eci;
+            format!(
+                "inclination {:.4} deg, node {:.4} deg",
+                n.z.clamp(-1.0, 1.0).acos().to_degrees(),
+                n.x.atan2(-n.y).to_degrees().rem_euclid(360.0)
+            )
+        }
     };
     format!(
         "closed_loop to {:.3} km, {:.3} m/s, flight path {:.3} deg, {plane} (every {} s, held for the last {} s)",

@@ -53,6 +53,25 @@ pub enum TargetPlane {
     /// The plane fixed in inertial space at lift-off that holds the launch site's vertical
     /// and the launch azimuth.
     Launch,
+    /// An orbit plane of given inclination and node (round planets): through the planet's
+    /// centre, its normal fixed in ECI.
+    Fixed {
+        /// The plane's unit normal (the orbit's angular momentum direction), ECI.
+        normal_eci: Vector3,
+    },
+}
+
+impl TargetPlane {
+    /// The plane of inclination `inclination_rad` and right ascension of the ascending
+    /// node `node_rad` (in lvs's ECI, as [`crate::orbit::OrbitalElements::raan_rad`]): its
+    /// normal ĥ = (sin Ω sin i, −cos Ω sin i, cos i).
+    pub fn fixed(inclination_rad: f64, node_rad: f64) -> Self {
+        let (si, ci) = inclination_rad.sin_cos();
+        let (so, co) = node_rad.sin_cos();
+        Self::Fixed {
+            normal_eci: Vector3::new(so * si, -co * si, ci),
+        }
+    }
 }
 
 /// A closed-loop guidance phase.
@@ -425,10 +444,13 @@ impl Problem<'_> {
                 f[4] = h.z / h.norm() - inclination_rad.cos();
                 f[5] = transversality(z_axis.cross(&r), z_axis.cross(&v));
             }
-            TargetPlane::Launch => {
-                let n = self.launch_plane.normal_eci;
+            TargetPlane::Launch | TargetPlane::Fixed { .. } => {
+                let (n, offset_m) = match t.plane {
+                    TargetPlane::Fixed { normal_eci } => (normal_eci, 0.0),
+                    _ => (self.launch_plane.normal_eci, self.launch_plane.offset_m),
+                };
                 // In metres and m/s, to the tolerances of height and speed.
-                f[4] = (r.dot(&n) - self.launch_plane.offset_m) * (TOLERANCE[4] / TOLERANCE[1]);
+                f[4] = (r.dot(&n) - offset_m) * (TOLERANCE[4] / TOLERANCE[1]);
                 f[5] = v.dot(&n) * (TOLERANCE[5] / TOLERANCE[3]);
             }
         }
@@ -441,6 +463,7 @@ impl Problem<'_> {
             (Equations::Optimal | Equations::Ignition, Geometry::Flat { .. }) => {
                 let n = match t.plane {
                     TargetPlane::Launch => self.launch_plane.normal_eci,
+                    TargetPlane::Fixed { normal_eci } => normal_eci,
                     TargetPlane::Inclination { .. } => h.normalize(),
                 };
                 transversality(up.cross(&n).normalize(), Vector3::zeros())
@@ -459,6 +482,7 @@ impl Problem<'_> {
         let up = self.geometry.up(&self.r_eci);
         let n = match t.plane {
             TargetPlane::Launch => self.launch_plane.normal_eci,
+            TargetPlane::Fixed { normal_eci } => normal_eci,
             TargetPlane::Inclination { .. } => {
                 let h = self.r_eci.cross(&self.v_eci);
                 if h.norm() > 0.0 {

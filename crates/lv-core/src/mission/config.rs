@@ -973,6 +973,9 @@ pub enum SteeringLawConfig {
         flight_path_deg: Option<f64>,
         /// Inclination of the plane at cutoff, deg, the node free (round planets).
         inclination_deg: Option<f64>,
+        /// Right ascension of the ascending node at cutoff, deg, in lvs's ECI (the orbit's
+        /// `raan_deg` in summary.json), with the inclination: a plane fixed in ECI.
+        node_deg: Option<f64>,
         /// When a solid top stage after a coast lights: `planned` (default) or `guided`
         /// (no later than planned, earlier where its energy to spare allows).
         #[serde(default)]

@@ -32,6 +32,7 @@ pub(super) struct ClosedLoopSettings {
     pub speed_mps: Option<f64>,
     pub flight_path_deg: Option<f64>,
     pub inclination_deg: Option<f64>,
+    pub node_deg: Option<f64>,
     pub top_ignition: TopIgnitionConfig,
 }
 
@@ -120,6 +121,19 @@ pub(super) fn build_closed_loop(
             .map(f64::to_radians);
         (alt_km * 1e3, v, inclination)
     };
+    let node_rad = match (s.node_deg, inclination_rad) {
+        (None, _) => None,
+        (Some(_), None) => {
+            return Err(ck.err(
+                &format!("{key}.node_deg"),
+                "a node fixes an orbit plane with its inclination: give inclination_deg too (or aim at a [target])",
+            ))
+        }
+        (Some(node), Some(_)) => Some(
+            ck.range(&format!("{key}.node_deg"), node, -360.0, 360.0)?
+                .to_radians(),
+        ),
+    };
     if flat && inclination_rad.is_some() {
         return Err(ck.err(
             &format!("{key}.inclination_deg"),
@@ -167,9 +181,10 @@ pub(super) fn build_closed_loop(
             altitude_m,
             speed_mps,
             flight_path_rad,
-            plane: match inclination_rad {
-                Some(inclination_rad) => TargetPlane::Inclination { inclination_rad },
-                None => TargetPlane::Launch,
+            plane: match (inclination_rad, node_rad) {
+                (Some(i), Some(node)) => TargetPlane::fixed(i, node),
+                (Some(inclination_rad), None) => TargetPlane::Inclination { inclination_rad },
+                (None, _) => TargetPlane::Launch,
             },
         },
         top_ignition,

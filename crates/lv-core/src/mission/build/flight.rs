@@ -394,6 +394,7 @@ pub(super) fn build_flight(
                 speed_mps,
                 flight_path_deg,
                 inclination_deg,
+                node_deg,
                 top_ignition,
             } => SteeringLaw::ClosedLoop(super::closed_loop::build_closed_loop(
                 ck,
@@ -406,6 +407,7 @@ pub(super) fn build_flight(
                     speed_mps: *speed_mps,
                     flight_path_deg: *flight_path_deg,
                     inclination_deg: *inclination_deg,
+                    node_deg: *node_deg,
                     top_ignition: *top_ignition,
                 },
                 &super::closed_loop::GuidanceContext {
