@@ -322,18 +322,25 @@ fn guidance_that_finds_no_steering_stops_the_flight_with_its_reason() {
     }
 }
 
-#[test]
-fn a_guided_ignition_of_a_liquid_top_stage_is_refused_by_key() {
+/// The refusal of the fixture with `extra` (TOML keys) added to its law, as `source`.
+fn refusal_with_law_keys(extra: &str, source: &str) -> String {
     let text = std::fs::read_to_string(fixture("flat_guided.toml"))
         .unwrap()
         .replace(
             "speed_mps = 4000.0 }",
-            "speed_mps = 4000.0, top_ignition = \"guided\" }",
+            &format!("speed_mps = 4000.0, {extra} }}"),
         );
-    let e = Mission::from_toml_str(&text, "liquid.toml", FileSource::Embedded).unwrap_err();
-    let message = e.to_string();
+    let message = Mission::from_toml_str(&text, source, FileSource::Embedded)
+        .unwrap_err()
+        .to_string();
     println!("{message}");
-    assert!(message.contains("liquid.toml"), "{message}");
+    assert!(message.contains(source), "{message}");
+    message
+}
+
+#[test]
+fn a_guided_ignition_of_a_liquid_top_stage_is_refused_by_key() {
+    let message = refusal_with_law_keys("top_ignition = \"guided\"", "liquid.toml");
     assert!(
         message.contains("flight.steering[0].law.top_ignition"),
         "{message}"
@@ -343,15 +350,7 @@ fn a_guided_ignition_of_a_liquid_top_stage_is_refused_by_key() {
 
 #[test]
 fn a_node_without_an_inclination_is_refused_by_key() {
-    let text = std::fs::read_to_string(fixture("flat_guided.toml"))
-        .unwrap()
-        .replace(
-            "speed_mps = 4000.0 }",
-            "speed_mps = 4000.0, node_deg = 30.0 }",
-        );
-    let e = Mission::from_toml_str(&text, "node.toml", FileSource::Embedded).unwrap_err();
-    let message = e.to_string();
-    println!("{message}");
+    let message = refusal_with_law_keys("node_deg = 30.0", "node.toml");
     assert!(
         message.contains("flight.steering[0].law.node_deg"),
         "{message}"

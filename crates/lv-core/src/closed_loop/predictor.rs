@@ -50,6 +50,10 @@ pub struct Predicted {
 
 type State = [f64; 13];
 
+/// A liquid top stage flown beyond its propellant holds the rates it had this long before
+/// its depletion, s (the rates at depletion itself are the motor's end, zero).
+const HELD_BEFORE_DEPLETION_S: f64 = 1e-6;
+
 /// A burn as the prediction flies it.
 #[derive(Debug, Clone, Copy)]
 struct Burn<'a> {
@@ -143,7 +147,7 @@ pub fn beyond_propellant_kg(last: &Arc, burn_s: f64) -> f64 {
             left * beyond_s / available_s.max(1e-9)
         }
         // Held on at the mass flow of its depletion.
-        None => p.mass_flow_kg_s(last.end_s - ignition_s - 1e-6) * beyond_s,
+        None => p.mass_flow_kg_s(last.end_s - ignition_s - HELD_BEFORE_DEPLETION_S) * beyond_s,
     }
 }
 
@@ -250,7 +254,8 @@ impl Model<'_> {
                 continue;
             }
             // The top stage's burn to `end` instead of its planned end: a liquid stage's
-            // rates held from 1 µs before it, a solid motor's curve stretched over it.
+            // rates held from `HELD_BEFORE_DEPLETION_S` before it, a solid motor's curve stretched
+            // over it.
             let burn = arc.burn.map(|(propulsion, ignition_s)| {
                 let clock = if i + 1 < arcs.len() {
                     MotorClock::Real
@@ -263,7 +268,7 @@ impl Model<'_> {
                     }
                 } else {
                     MotorClock::HeldAfter {
-                        after_s: arc.end_s - ignition_s - 1e-6,
+                        after_s: arc.end_s - ignition_s - HELD_BEFORE_DEPLETION_S,
                     }
                 };
                 Burn {
