@@ -1,11 +1,12 @@
 //! The speed-comparison mission (missions/bench/one_stage_1000s.toml, OpenTsiolkovsky's
 //! sample_01) flies as the sample describes: 15 kN vacuum thrust less p·A_e for 120 s at a
-//! flow of T_vac/(Isp g0), the body dropped to its 82.25 kg at burnout, then a coast to
-//! 1000 s.
+//! flow of T_vac/(Isp g0), then its 82.26 kg body coasts to 1000 s with the sample's
+//! ballistic coefficient (the stage's `aero_power_off`).
 
 use lv_core::dynamics::Dof;
 use lv_core::environment::AtmosphereModel;
 use lv_core::flight::{fly, FlightOptions, FlightStatus};
+use lv_core::frames::Vector3;
 use lv_core::mission::Mission;
 use std::path::Path;
 
@@ -14,7 +15,9 @@ fn the_bench_mission_flies_as_the_sample_describes() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/bench/one_stage_1000s.toml");
     let m = Mission::from_file(&path).unwrap();
     let f = fly(&m, FlightOptions { dof: Dof::Three });
-    assert_eq!(f.status, FlightStatus::Ended);
+    // Its one stage's burnout is the insertion (suborbital), and the flight coasts on to
+    // the file's end time.
+    assert_eq!(f.status, FlightStatus::Suborbital);
     assert_eq!(f.rows.last().unwrap().t_s, 1000.0);
     let names: Vec<String> = f.events.iter().map(|e| e.name()).collect();
     assert!(names.contains(&"stage1_burnout".to_string()), "{names:?}");
@@ -46,9 +49,44 @@ fn the_bench_mission_flies_as_the_sample_describes() {
             r.t_s
         );
     }
-    // After burnout only the body coasts, without thrust.
+    // After burnout the body coasts without thrust, its drag that of m/(CD S) = 100 kg/m²:
+    // a deceleration of q̄/100 along the air-relative velocity. The burn's table gave
+    // CA = 0.2 on the 0.196 m² section instead: 25.5 times as much at 82.26 kg.
+    let mut in_air = 0;
     for r in f.rows.iter().filter(|r| r.t_s > 120.0) {
-        assert!((r.diagnostics.mass.mass_kg - 82.2544).abs() < 1e-9);
-        assert_eq!(r.diagnostics.thrust_n, 0.0);
+        let d = &r.diagnostics;
+        assert!((d.mass.mass_kg - 82.2554).abs() < 1e-9);
+        assert_eq!(d.thrust_n, 0.0);
+        if d.qbar_pa > 1.0 {
+            in_air += 1;
+            let drag_mps2 = d.qbar_pa / 100.0;
+            assert!(
+                (d.specific_force_body - Vector3::new(-drag_mps2, 0.0, 0.0)).norm()
+                    < 1e-9 * drag_mps2,
+                "{}: {:?} against {drag_mps2}",
+                r.t_s,
+                d.specific_force_body
+            );
+        }
     }
+    assert!(in_air > 100, "{in_air} rows of the coast in the air");
+    // One stage: nothing is dropped, so nothing falls.
+    assert!(f.dropped.is_empty());
+}
+
+#[test]
+fn power_off_aero_without_the_power_on_aero_is_refused_by_its_key() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/bench/one_stage_1000s.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("aero = "))
+        .expect("the stage's aero line");
+    let e = Mission::from_toml_str(
+        &text.replace(line, ""),
+        "no_aero.toml",
+        lv_core::mission::FileSource::Embedded,
+    )
+    .unwrap_err();
+    assert_eq!(e.key_path, "vehicle.stage[0].aero_power_off", "{e}");
 }

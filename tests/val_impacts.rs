@@ -5,7 +5,7 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::frames::{Geodetic, Vector3};
 use lv_core::iip::{instantaneous_impact_point, Planet};
-use lv_core::impact::{falls, FallStatus};
+use lv_core::impact::{falls, FallRows, FallStatus};
 use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
 use std::f64::consts::TAU;
 
@@ -132,7 +132,7 @@ fn val_in_vacuum_every_dropped_body_falls_on_the_iip_of_its_separation() {
     let mut names: Vec<&str> = f.dropped.iter().map(|b| b.name.as_str()).collect();
     names.sort_unstable();
     assert_eq!(names, ["fairing", "stage1", "stage2", "stage3"]);
-    for fall in falls(&m, &f) {
+    for fall in falls(&m, &f, FallRows::Ends) {
         let iip = fall.iip_at_separation.expect("a suborbital arc");
         let miss = ground_distance_m(&m, &fall.end, &iip.position);
         let dt = fall.end_t_s - (fall.separation_t_s + iip.time_of_flight_s);
@@ -150,4 +150,93 @@ fn val_in_vacuum_every_dropped_body_falls_on_the_iip_of_its_separation() {
         assert!(miss < 100.0, "{}: {miss} m", fall.body);
         assert!(dt.abs() < 0.1, "{}: {dt} s", fall.body);
     }
+}
+
+#[test]
+fn val_a_light_body_falls_at_its_terminal_speed_whatever_the_ascent_s_step() {
+    // A body of m/(CD S) = 0.1 kg/m² let go at rest 5 km above the ellipsoid, from a mission
+    // flown with RK4 at 0.5 s: at sea level its speed relaxes to terminal at a rate
+    // 2 g/v_t ≈ 15.5 /s, beyond RK4's stability at that step (|λh| ≤ 2.79), so the fall
+    // must choose its own steps. Analytic check: the fall is quasi-steady at the terminal
+    // speed v_t(z) = √(2 g(z) β / ρ(z)) (the speed settles in v_t/g ≈ 0.1 s, the density
+    // changes over kilometres), so it lands at v_t(0) after ∫ dz / v_t(z), below the drop.
+    let beta_kg_m2 = 0.1;
+    let h0_m = 5_000.0;
+    let mut m = mission_with(&[]);
+    m.wind = Default::default();
+    m.integrator.method_3dof = lv_core::model::IntegratorMethod::Rk4;
+    m.integrator.step_3dof_s = 0.5;
+    let drop = Geodetic {
+        lat_rad: 42.5_f64.to_radians(),
+        lon_rad: 143.5_f64.to_radians(),
+        alt_m: h0_m,
+    };
+    let body = lv_core::flight::DroppedBody {
+        name: "feather".to_string(),
+        t_s: 100.0,
+        r_ecef: m.shape.geodetic_to_ecef(&drop),
+        v_ecef: Vector3::zeros(),
+        mass_kg: 0.5,
+        length_m: 0.1,
+        diameter_m: 0.1,
+        drag: lv_core::vehicle::DragOnly::Ballistic {
+            ballistic_coefficient_kg_m2: beta_kg_m2,
+        },
+    };
+    // g(z) is the apparent gravity of the turning Earth, gravitation less ω × (ω × r).
+    let omega = m.earth_rotation.omega_ecef();
+    let terminal_mps = |alt_m: f64| {
+        let p = Geodetic { alt_m, ..drop };
+        let r = m.shape.geodetic_to_ecef(&p);
+        let down = m
+            .shape
+            .dcm_ned_from_ecef(p.lat_rad, p.lon_rad)
+            .row(2)
+            .transpose();
+        let g = m.gravity.acceleration_ecef(&r, &down).unwrap() - omega.cross(&omega.cross(&r));
+        let rho = m.atmosphere.state_at(alt_m).unwrap().density_kg_m3;
+        (2.0 * g.norm() * beta_kg_m2 / rho).sqrt()
+    };
+    // ∫ dz / v_t by Simpson's rule on 1 m panels.
+    let n = 5_000;
+    let dz = h0_m / n as f64;
+    let expected_fall_s: f64 = (0..=n)
+        .map(|k| {
+            let w = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w / terminal_mps(k as f64 * dz)
+        })
+        .sum::<f64>()
+        * dz
+        / 3.0;
+    let mut ends = Vec::new();
+    for rows in [FallRows::Ends, FallRows::EveryInterval] {
+        let fall = lv_core::impact::fall(&m, &body, rows);
+        ends.push((fall.end_t_s, fall.end, fall.end_v_rel_mps));
+        let fell_s = fall.end_t_s - body.t_s;
+        let drift_m = ground_distance_m(&m, &fall.end, &drop);
+        println!(
+            "{rows:?}: {:?} after {fell_s:.2} s (quasi-steady {expected_fall_s:.2} s) at \
+             {:.5} m/s (terminal {:.5} m/s), {drift_m:.3} m from below the drop, {} rows",
+            fall.status,
+            fall.end_v_rel_mps,
+            terminal_mps(0.0),
+            fall.flight.rows.len()
+        );
+        assert_eq!(fall.status, FallStatus::Impact);
+        assert!((fell_s / expected_fall_s - 1.0).abs() < 1e-4, "{fell_s} s");
+        assert!(
+            (fall.end_v_rel_mps / terminal_mps(0.0) - 1.0).abs() < 1e-4,
+            "{} m/s",
+            fall.end_v_rel_mps
+        );
+        assert!(drift_m < 1.0, "{drift_m} m");
+    }
+    // The rows kept do not change the steps: the same impact, to the bit.
+    assert_eq!(ends[0], ends[1]);
 }

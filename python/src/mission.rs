@@ -215,7 +215,7 @@ impl Mission {
         let mission = self.doc.build().map_err(from_mission)?;
         let (flight, falls) = py.allow_threads(|| {
             let flight = fly(&mission, FlightOptions { dof });
-            let falls = lv_core::impact::falls(&mission, &flight);
+            let falls = lv_core::impact::falls(&mission, &flight, lv_core::impact::FallRows::Ends);
             (flight, falls)
         });
         let summary = summary_json(&mission, &flight, &falls, dof).to_string();

@@ -576,7 +576,7 @@ fn evaluate(
     };
     // Below 1 mPa of dynamic pressure (above about 400 km on an ascent) the aerodynamic
     // force is under 10 mN and the table lookup is skipped.
-    let aero = m.vehicle.stages[ctx.bottom_stage].aero.as_ref();
+    let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(thrust_n);
     let (f_aero_body, m_aero_body, outside_table) = match aero {
         Some(aero) if qbar_pa > 1e-3 => {
             let loads = aero.loads(mach, alpha_rad, beta_rad, qbar_pa, &v_air_body, &mass);

@@ -11,7 +11,9 @@ use crate::dynamics::Dof;
 use crate::flight::{fly, DroppedBody, Flight, FlightOptions, FlightStatus};
 use crate::frames::{Euler321, Geodetic, Matrix3, Vector3};
 use crate::iip::{instantaneous_impact_point, ImpactPoint, Planet};
-use crate::model::{BodyRateFrame, FlightPlan, IgnitionRule, InitialState, Mission};
+use crate::model::{
+    BodyRateFrame, FlightPlan, IgnitionRule, InitialState, IntegratorMethod, Mission,
+};
 use crate::vehicle::{
     Aerodynamics, ControlLimits, MassProperties, Propulsion, Stage, StageMassModel, Vehicle,
 };
@@ -91,8 +93,19 @@ impl Fall {
     }
 }
 
-/// The mission that flies `body` on its own from its separation.
-pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
+/// Which rows a fall's flight keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FallRows {
+    /// Its start, its events and its end: all an impact point needs (a study's columns,
+    /// `impacts.csv`).
+    Ends,
+    /// A row at every output interval of the mission as well (`lvs run
+    /// --fall-trajectories`).
+    EveryInterval,
+}
+
+/// The mission that flies `body` on its own from its separation, keeping `rows`.
+pub fn fall_mission(mission: &Mission, body: &DroppedBody, rows: FallRows) -> Mission {
     let shape = mission.shape;
     let site = shape.ecef_to_geodetic(&body.r_ecef);
     let c_ned_ecef = shape.dcm_ned_from_ecef(site.lat_rad, site.lon_rad);
@@ -115,13 +128,21 @@ pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
             inertia_cg_kg_m2: Matrix3::identity() * body.mass_kg * length_m * length_m / 12.0,
         }),
         aero: Some(Aerodynamics::Drag(body.drag)),
+        aero_power_off: None,
         control: ControlLimits::none(),
         fins: None,
         spent_drag: body.drag,
         quoted_thrust_n: None,
     };
     let mut integrator = mission.integrator;
+    // Error-controlled steps whatever the ascent's method: a light body's drag decelerates
+    // it on time scales no fixed step chosen for the ascent resolves.
+    integrator.method_3dof = IntegratorMethod::Adaptive;
     integrator.max_time_s = integrator.max_time_s.max(MAX_FALL_S + 60.0);
+    if rows == FallRows::Ends {
+        // No output interval falls inside the fall: rows at its start, events and end.
+        integrator.output_interval_s = integrator.max_time_s;
+    }
     Mission {
         name: format!("{}: {} falling", mission.name, body.name),
         launch_site: site,
@@ -174,9 +195,9 @@ pub fn fall_mission(mission: &Mission, body: &DroppedBody) -> Mission {
     }
 }
 
-/// Flies `body` from its separation to the ground.
-pub fn fall(mission: &Mission, body: &DroppedBody) -> Fall {
-    let m = fall_mission(mission, body);
+/// Flies `body` from its separation to the ground, keeping `rows` of its flight.
+pub fn fall(mission: &Mission, body: &DroppedBody, rows: FallRows) -> Fall {
+    let m = fall_mission(mission, body, rows);
     let flight = fly(&m, FlightOptions { dof: Dof::Three });
     let status = match &flight.status {
         FlightStatus::Impact => FallStatus::Impact,
@@ -221,7 +242,12 @@ pub fn droppable_bodies(mission: &Mission) -> Vec<String> {
     boosters.chain(stages).chain(fairing).collect()
 }
 
-/// The falls of everything `flight` dropped, in the order they left.
-pub fn falls(mission: &Mission, flight: &Flight) -> Vec<Fall> {
-    flight.dropped.iter().map(|b| fall(mission, b)).collect()
+/// The falls of everything `flight` dropped, in the order they left, keeping `rows` of
+/// each.
+pub fn falls(mission: &Mission, flight: &Flight, rows: FallRows) -> Vec<Fall> {
+    flight
+        .dropped
+        .iter()
+        .map(|b| fall(mission, b, rows))
+        .collect()
 }

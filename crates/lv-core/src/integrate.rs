@@ -558,7 +558,17 @@ where
     let exponent = -1.0 / f64::from(q + 1);
     let mut h = h_trial_s;
     for attempts in 1..=options.max_attempts {
-        let (step, error) = attempt(system, method, start, h).map_err(StepError::System)?;
+        // The start's derivative is known, so a failing derivative comes from a stage state
+        // the trial step reached outside the model (below the atmosphere's floor, say): the
+        // step is too long, like one whose error is too large.
+        let (step, error) = match attempt(system, method, start, h) {
+            Ok(attempted) => attempted,
+            Err(e) if h <= options.min_step_s => return Err(StepError::System(e)),
+            Err(_) => {
+                h = (h * REJECT_SHRINK_RANGE.0).max(options.min_step_s);
+                continue;
+            }
+        };
         let Some(error) = error else {
             return Err(StepError::NoErrorEstimate { method });
         };

@@ -186,7 +186,7 @@ impl FinNumbers {
 }
 
 /// One `trajectory.csv` row: time, guidance phase, stage, then the numbers of
-/// [`trajectory_numbers`] (Rust's shortest round-trip form, so they read back exactly).
+/// [`trajectory_numbers`] (the shortest round-trip form, so they read back exactly).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrajectoryLine(TrajectoryHead, TrajectoryNumbers);
 

@@ -278,7 +278,11 @@ impl BodyImpact {
                     .iter()
                     .find(|b| &b.name == name)
                     .map_or(Self::NOT_DROPPED, |b| {
-                        Self::of(&lv_core::impact::fall(mission, b))
+                        Self::of(&lv_core::impact::fall(
+                            mission,
+                            b,
+                            lv_core::impact::FallRows::Ends,
+                        ))
                     })
             })
             .collect()

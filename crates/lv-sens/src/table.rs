@@ -1,16 +1,16 @@
 //! Writing CSV tables: typed rows serialized with the `csv` crate, which quotes a cell only
 //! when it must (a comma, a quote or a line break in it) and escapes quotes by doubling
 //! them, so free text such as a failure's reason reads back exactly. Numbers are written in
-//! Rust's shortest round-trip form through [`Num`]; the column names are the row types'
+//! their shortest round-trip form through [`Num`]; the column names are the row types'
 //! field names ([`header`]), so that no column list is kept beside a row by hand.
 
 use serde::{Serialize, Serializer};
 use std::io;
 
-/// A number cell: Rust's shortest round-trip form (`1`, `0.1`, `1e-7`: read back, the same
-/// `f64`), or an empty cell when the value is not finite (no value: a case without
-/// insertion, say). The `csv` crate's own `f64` cells would read back the same but are
-/// written in another form (`1.0`).
+/// A number cell: the shortest text that reads back as the same `f64` (`1`, `0.1`,
+/// `1.5e-7`, `2e16`: Ryū's digits, decimal from 1e-5 to 1e16 and in exponent form beyond,
+/// without the `.0` it puts after a whole number), or an empty cell when the value is not
+/// finite (no value: a case without insertion, say).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
 
@@ -24,7 +24,9 @@ impl Default for Num {
 impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         if self.0.is_finite() {
-            s.collect_str(&self.0)
+            let mut buffer = ryu::Buffer::new();
+            let text = buffer.format_finite(self.0);
+            s.serialize_str(text.strip_suffix(".0").unwrap_or(text))
         } else {
             s.serialize_none()
         }
@@ -134,8 +136,31 @@ mod tests {
         assert_eq!(line(f64::NAN, "a, b"), "3,,\"a, b\"");
         assert_eq!(
             line(-1e-7, "key \"x\": bad"),
-            "3,-0.0000001,\"key \"\"x\"\": bad\""
+            "3,-1e-7,\"key \"\"x\"\": bad\""
         );
+        assert_eq!(line(120.0, ""), "3,120,");
+        assert_eq!(line(-0.0, ""), "3,-0,");
+        assert_eq!(line(1.5e-21, ""), "3,1.5e-21,");
+        assert_eq!(line(2e16, ""), "3,2e16,");
+        assert_eq!(line(12_345.678, ""), "3,12345.678,");
+        // Every number written reads back as the same f64, whole ones and extremes too.
+        for v in [
+            1.0,
+            1e15,
+            9_007_199_254_740_993.0,
+            5e-324,
+            f64::MAX,
+            -f64::MIN_POSITIVE,
+            0.1 + 0.2,
+        ] {
+            let text = line(v, "");
+            let cell = text.split(',').nth(1).unwrap();
+            assert_eq!(
+                cell.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{cell}"
+            );
+        }
         // What is written reads back as it was.
         let text = line(-1e-7, "key \"x\", bad");
         let mut r = csv::ReaderBuilder::new()

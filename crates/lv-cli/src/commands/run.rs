@@ -5,6 +5,7 @@ use crate::BadInput;
 use anyhow::Result;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
+use lv_core::impact::FallRows;
 use lv_core::params::Parameter;
 use std::io::{self, Write};
 use std::path::Path;
@@ -57,7 +58,12 @@ pub fn run(
     write_atomically(&out_dir.join("trajectory.csv"), |w| {
         Ok(write_trajectory(w, &flight)?)
     })?;
-    let falls = lv_core::impact::falls(&mission, &flight);
+    let fall_rows = if fall_trajectories {
+        FallRows::EveryInterval
+    } else {
+        FallRows::Ends
+    };
+    let falls = lv_core::impact::falls(&mission, &flight, fall_rows);
     write_atomically(&out_dir.join("impacts.csv"), |w| {
         Ok(write_impacts(w, &falls)?)
     })?;

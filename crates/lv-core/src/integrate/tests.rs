@@ -424,3 +424,50 @@ fn the_root_finder_keeps_its_bracket_and_converges_fast() {
     let failed = locate_crossing(|_| Err("no"), (0.0, -1.0), (1.0, 1.0), 1e-9);
     assert_eq!(failed, Err("no"));
 }
+
+/// y' = −y, defined only for y ≥ 0.5 (an atmosphere's floor, say): a trial stage below it
+/// fails.
+struct DecayAboveFloor;
+impl OdeSystem<1> for DecayAboveFloor {
+    type Aux = ();
+    type Error = &'static str;
+    fn derivative(&self, _t: f64, y: &V<1>) -> Result<(V<1>, ()), &'static str> {
+        if y[0] < 0.5 {
+            return Err("below the floor");
+        }
+        Ok((-y, ()))
+    }
+}
+
+#[test]
+fn a_trial_step_that_leaves_the_model_is_shortened_not_fatal() {
+    // From y = 1 a step of 2 s reaches y < 0.5 in its stages: the controller shortens it
+    // (as a step with too large an error) and takes a step that stays inside, with the
+    // solution's accuracy.
+    let start = Point::at(&DecayAboveFloor, 0.0, V::<1>::new(1.0)).unwrap();
+    let mut opts = options::<1>(1e-10, 1e-12);
+    opts.max_step_s = 10.0;
+    let taken = step_adaptive(
+        &DecayAboveFloor,
+        Method::DormandPrince54,
+        &start,
+        2.0,
+        &opts,
+    )
+    .expect("a shorter step");
+    let h = taken.report.h_s;
+    assert!(h < 0.69 && taken.report.attempts > 1, "{:?}", taken.report);
+    assert!((taken.step.end.y[0] - (-h).exp()).abs() < 1e-9);
+    // At the shortest step the model's own error is the answer.
+    opts.min_step_s = 2.0;
+    assert_eq!(
+        step_adaptive(
+            &DecayAboveFloor,
+            Method::DormandPrince54,
+            &start,
+            2.0,
+            &opts
+        ),
+        Err(StepError::System("below the floor"))
+    );
+}

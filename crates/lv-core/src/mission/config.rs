@@ -452,6 +452,9 @@ pub struct StageConfig {
     /// Aerodynamics of the stack that flies with this stage at the bottom (none: no
     /// aerodynamic force or moment).
     pub aero: Option<AeroConfig>,
+    /// Aerodynamics of the same stack while nothing in it produces thrust (power-off base
+    /// drag, a ballistic coast): same keys as `aero` (none: `aero` at all times).
+    pub aero_power_off: Option<AeroConfig>,
     /// Control effectors (none: no TVC and no RCS).
     pub control: Option<ControlConfig>,
     /// Its drag once separated (default: a tumbling cylinder).

@@ -843,6 +843,45 @@ mod tests {
     }
 
     #[test]
+    fn power_off_aero_is_built_with_its_own_key_paths_and_flown_at_zero_thrust() {
+        let table = "table_csv = \"minotaur1/aero_stack1.csv\"\nreference_area_m2 = 2.190397   # pi (1.67 m)^2 / 4, as written by the generator\nreference_length_m = 1.67\nmoment_reference_x_m = 0.0";
+        let with_off = |off: &str| {
+            build_with(
+                table,
+                &format!("{table}\n\n[vehicle.stage.aero_power_off]\n{off}"),
+            )
+        };
+        let m = with_off("cd = 0.5\nreference_area_m2 = 2.19").unwrap();
+        let stage = &m.vehicle.stages[0];
+        let off = crate::vehicle::Aerodynamics::Drag(crate::vehicle::DragOnly::Constant {
+            cd: 0.5,
+            reference_area_m2: 2.19,
+        });
+        assert_eq!(stage.aero_power_off, Some(off.clone()));
+        assert_eq!(stage.aero_at(0.0), Some(&off));
+        assert_eq!(stage.aero_at(1.0), stage.aero.as_ref());
+        assert!(matches!(
+            stage.aero,
+            Some(crate::vehicle::Aerodynamics::Table(_))
+        ));
+        // The stages without one fly their aero at any thrust.
+        assert_eq!(
+            m.vehicle.stages[1].aero_at(0.0),
+            m.vehicle.stages[1].aero.as_ref()
+        );
+        let e = with_off("cd = 0.5").unwrap_err();
+        assert_eq!(
+            e.key_path, "vehicle.stage[0].aero_power_off.reference_area_m2",
+            "{e}"
+        );
+        let e = with_off("ballistic_coefficient_kg_m2 = -1.0").unwrap_err();
+        assert_eq!(
+            e.key_path, "vehicle.stage[0].aero_power_off.ballistic_coefficient_kg_m2",
+            "{e}"
+        );
+    }
+
+    #[test]
     fn drag_only_aero_is_built_and_its_keys_checked() {
         let table = "table_csv = \"minotaur1/aero_stack1.csv\"\nreference_area_m2 = 2.190397   # pi (1.67 m)^2 / 4, as written by the generator\nreference_length_m = 1.67\nmoment_reference_x_m = 0.0";
         let m = build_with(table, "cd = 0.3\nreference_area_m2 = 2.19").unwrap();

@@ -52,6 +52,9 @@ pub struct Stage {
     /// Aerodynamics of the stack with this stage at the bottom (`None`: no aerodynamic
     /// force or moment).
     pub aero: Option<Aerodynamics>,
+    /// Aerodynamics of the same stack while nothing produces thrust (`None`: [`Stage::aero`]
+    /// at all times).
+    pub aero_power_off: Option<Aerodynamics>,
     /// Effector limits.
     pub control: ControlLimits,
     /// Aerodynamic control surfaces, acting while this stage is the stack's bottom one
@@ -64,6 +67,16 @@ pub struct Stage {
 }
 
 impl Stage {
+    /// The aerodynamics of the stack with this stage at the bottom, under a thrust of
+    /// `thrust_n` (N): [`Stage::aero_power_off`] at zero thrust when there is one.
+    #[inline]
+    pub fn aero_at(&self, thrust_n: f64) -> Option<&Aerodynamics> {
+        match &self.aero_power_off {
+            Some(off) if thrust_n == 0.0 => Some(off),
+            _ => self.aero.as_ref(),
+        }
+    }
+
     /// Inert mass (gross − propellant), kg.
     pub fn inert_mass_kg(&self) -> f64 {
         self.gross_mass_kg - self.propulsion.propellant_mass_kg()

@@ -326,8 +326,18 @@ pub(super) fn build_stage(
     let aero = s
         .aero
         .as_ref()
-        .map(|a| build_aero(ck, a, doc, &key))
+        .map(|a| build_aero(ck, a, doc, &key, "aero"))
         .transpose()?;
+    let aero_power_off = match (&s.aero_power_off, &aero) {
+        (Some(_), None) => {
+            return Err(ck.err(
+                &key("aero_power_off"),
+                "needs the stage's aero (its power-on aerodynamics) beside it",
+            ))
+        }
+        (Some(a), Some(_)) => Some(build_aero(ck, a, doc, &key, "aero_power_off")?),
+        (None, _) => None,
+    };
     let control = match &s.control {
         None => ControlLimits::none(),
         Some(ctl) if ctl.tvc == TvcKind::None && ctl.tvc_max_deg != 0.0 => {
@@ -373,6 +383,7 @@ pub(super) fn build_stage(
         propulsion,
         mass_model,
         aero,
+        aero_power_off,
         control,
         fins,
         spent_drag,
@@ -451,14 +462,17 @@ fn build_fins(
     })
 }
 
-/// `[vehicle.stage.aero]`: a table, a constant drag coefficient or a ballistic coefficient,
-/// whichever keys the file gives (and only those of one kind).
+/// `[vehicle.stage.aero]` (or `aero_power_off`, the table `section` of the stage at
+/// `stage_key`): a table, a constant drag coefficient or a ballistic coefficient, whichever
+/// keys the file gives (and only those of one kind).
 fn build_aero(
     ck: &Checker,
     a: &AeroConfig,
     doc: &MissionDocument,
-    key: &dyn Fn(&str) -> String,
+    stage_key: &dyn Fn(&str) -> String,
+    section: &str,
 ) -> Result<Aerodynamics, MissionError> {
+    let key = |name: &str| stage_key(&format!("{section}.{name}"));
     let table_keys = [
         ("table_csv", a.table_csv.is_some()),
         ("reference_length_m", a.reference_length_m.is_some()),
@@ -468,7 +482,7 @@ fn build_aero(
     let refuse = |present: &[(&str, bool)], kind: &str| -> Result<(), MissionError> {
         match present.iter().find(|(_, p)| *p) {
             Some((name, _)) => Err(ck.err(
-                &key(&format!("aero.{name}")),
+                &key(name),
                 format!("is not used by {kind}: give a table, cd, or ballistic_coefficient_kg_m2"),
             )),
             None => Ok(()),
@@ -484,22 +498,21 @@ fn build_aero(
             "a ballistic coefficient",
         )?;
         return Ok(Aerodynamics::Drag(DragOnly::Ballistic {
-            ballistic_coefficient_kg_m2: ck
-                .positive(&key("aero.ballistic_coefficient_kg_m2"), beta)?,
+            ballistic_coefficient_kg_m2: ck.positive(&key("ballistic_coefficient_kg_m2"), beta)?,
         }));
     }
     let area = |a: Option<f64>| {
-        let k = key("aero.reference_area_m2");
+        let k = key("reference_area_m2");
         ck.positive(&k, a.ok_or_else(|| ck.err(&k, "is missing"))?)
     };
     if let Some(cd) = a.cd {
         refuse(&table_keys, "a constant drag coefficient")?;
         return Ok(Aerodynamics::Drag(DragOnly::Constant {
-            cd: ck.range(&key("aero.cd"), cd, 0.0, 100.0)?,
+            cd: ck.range(&key("cd"), cd, 0.0, 100.0)?,
             reference_area_m2: area(a.reference_area_m2)?,
         }));
     }
-    let aero_key = key("aero.table_csv");
+    let aero_key = key("table_csv");
     let csv = a.table_csv.as_ref().ok_or_else(|| {
         ck.err(
             &aero_key,
@@ -507,16 +520,16 @@ fn build_aero(
         )
     })?;
     let required = |name: &str, v: Option<f64>| {
-        let k = key(&format!("aero.{name}"));
+        let k = key(name);
         v.ok_or_else(|| ck.err(&k, "is missing (a table needs it)"))
     };
     let area = area(a.reference_area_m2)?;
     let lref = ck.positive(
-        &key("aero.reference_length_m"),
+        &key("reference_length_m"),
         required("reference_length_m", a.reference_length_m)?,
     )?;
     let mrp = ck.range(
-        &key("aero.moment_reference_x_m"),
+        &key("moment_reference_x_m"),
         required("moment_reference_x_m", a.moment_reference_x_m)?,
         -1e3,
         1e3,
@@ -524,10 +537,10 @@ fn build_aero(
     let grid = doc.aero_grid(&aero_key, csv)?;
     let mut table =
         crate::vehicle::AeroTable::from_grid(grid, area, lref, Vector3::new(mrp, 0.0, 0.0))
-            .map_err(|e| ck.model(&key("aero"), e))?;
+            .map_err(|e| ck.model(&stage_key(section), e))?;
     if let Some(d) = a.damping {
         let derivative =
-            |name: &str, v: f64| ck.range(&key(&format!("aero.damping.{name}")), v, -1e4, 1e4);
+            |name: &str, v: f64| ck.range(&key(&format!("damping.{name}")), v, -1e4, 1e4);
         table.damping = crate::vehicle::DampingDerivatives {
             clp: derivative("clp", d.clp)?,
             cmq: derivative("cmq", d.cmq)?,
