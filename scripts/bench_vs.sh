@@ -3,10 +3,11 @@
 #   bash scripts/bench_vs.sh REV [RUNS] [BENCH ...]
 # REV is built in a git worktree (target/bench-vs/<rev>, with its own target folder). Then:
 # 1. whole-process runs, alternating (A B A B ...), RUNS pairs (default 21): `lvs run` of the
-#    nominal Minotaur-I in 6DOF and 3DOF, and of every mission in missions/bench/ that both
-#    revisions read, in 3DOF;
-# 2. the criterion benches named (default: environment flight sweep), each run on REV and
-#    then on this tree, twice, alternating.
+#    nominal Minotaur-I in 6DOF and 3DOF, and of every mission in missions/bench/, in 3DOF
+#    (REV flies this tree's file when it reads it, else its own copy of the file: the same
+#    flight as that revision wrote it);
+# 2. the criterion benches named (default: environment flight sweep; `none`: no benches),
+#    each run on REV and then on this tree, twice, alternating.
 # It prints, per item, each side's median and the median of the pairwise ratios REV / this
 # (above 1: this tree is faster). Timing noise on a shared machine is large: read the
 # ratios, not single runs, and never put these numbers in a test.
@@ -34,12 +35,16 @@ lvs_here="$target_here/release/lvs"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# Whole-process cases: a name and the arguments after `lvs`.
-cases=("nominal_6dof|run --dof 6" "nominal_3dof|run --dof 3")
+# Whole-process cases: a name, the arguments after `lvs` for REV and for this tree.
+cases=("nominal_6dof|run --dof 6|run --dof 6" "nominal_3dof|run --dof 3|run --dof 3")
 for m in missions/bench/*.toml; do
     [ -e "$m" ] || continue
+    here="run $root/$m --dof 3"
     if "$lvs_rev" check "$root/$m" >/dev/null 2>&1; then
-        cases+=("$(basename "$m" .toml)_3dof|run $root/$m --dof 3")
+        cases+=("$(basename "$m" .toml)_3dof|$here|$here")
+    elif [ -e "$wt/$m" ] && "$lvs_rev" check "$wt/$m" >/dev/null 2>&1; then
+        echo "$m: $short flies its own copy of the file" >&2
+        cases+=("$(basename "$m" .toml)_3dof|run $wt/$m --dof 3|$here")
     else
         echo "skipping $m: $short cannot read it" >&2
     fi
@@ -55,12 +60,11 @@ def wall(binary, args, out):
 print(f"whole process, {runs} alternating pairs ({short} vs this tree)")
 print(f"{'case':<28} {short + ' ms':>12} {'this ms':>10} {'ratio':>8}")
 for case in sys.argv[6:]:
-    name, args = case.split("|", 1)
-    args = args.split()
+    name, args_rev, args_here = case.split("|")
     a, b = [], []
     for i in range(runs + 1):
-        ta = wall(lvs_rev, args, f"{work}/a")
-        tb = wall(lvs_here, args, f"{work}/b")
+        ta = wall(lvs_rev, args_rev.split(), f"{work}/a")
+        tb = wall(lvs_here, args_here.split(), f"{work}/b")
         if i > 0:  # the first pair warms the file cache
             a.append(ta)
             b.append(tb)
@@ -68,6 +72,7 @@ for case in sys.argv[6:]:
     print(f"{name:<28} {1e3 * statistics.median(a):>12.2f} {1e3 * statistics.median(b):>10.2f} {ratio:>8.2f}")
 EOF
 
+[ "${benches[*]}" != none ] || exit 0
 # Criterion: each side saves its own baseline; medians read from estimates.json.
 for bench in "${benches[@]}"; do
     for pass in 1 2; do

@@ -473,6 +473,22 @@ pub fn fly(mission: &Mission, options: FlightOptions) -> Flight {
     sim.finish()
 }
 
+/// Most rows reserved before a flight (about 6 MB): a longer one grows its list as it goes.
+const MOST_ROWS_RESERVED: f64 = 10_000.0;
+
+/// The rows a flight of `mission` is expected to write: one per output interval up to its
+/// end time (its time limit without one), and some for its events; reserved at once so
+/// that the list is not copied as it grows.
+fn expected_rows(mission: &Mission) -> usize {
+    let end_s = mission
+        .flight
+        .end_time_s
+        .unwrap_or(mission.integrator.max_time_s);
+    let rows = end_s / mission.integrator.output_interval_s + 64.0;
+    // A float-to-integer cast saturates (and gives 0 for NaN).
+    rows.min(MOST_ROWS_RESERVED) as usize
+}
+
 struct Simulation<'m> {
     mission: &'m Mission,
     options: FlightOptions,
@@ -653,7 +669,7 @@ impl<'m> Simulation<'m> {
             fairing_on: mission.vehicle.fairing.is_some(),
             on_pad: mission.flight.initial_state.is_none(),
             schedule,
-            rows: Vec::new(),
+            rows: Vec::with_capacity(expected_rows(mission)),
             dropped: Vec::new(),
             events: Vec::new(),
             insertion: None,

@@ -74,7 +74,7 @@ pub fn instantaneous_impact_point(
     if !shape.has_orbits() {
         return None;
     }
-    let height = |r: &Vector3| shape.ecef_to_geodetic(r).alt_m;
+    let height = |r: &Vector3| shape.altitude_m(r);
     let (r_eci, v_eci) = planet.earth_rotation.ecef_to_eci(t_s, r_ecef, v_ecef);
     if height(&r_eci) <= ON_THE_GROUND_M {
         return Some(ImpactPoint {

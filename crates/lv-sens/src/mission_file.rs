@@ -30,9 +30,17 @@ pub fn folder_of(path: &Path) -> PathBuf {
     }
 }
 
+/// The buffer between a writer and its file, bytes: a trajectory of 1000 rows (640 kB) in
+/// ten system calls rather than eighty.
+const WRITE_BUFFER_BYTES: usize = 64 * 1024;
+
 /// Writes `path` through a hidden temporary file in the same folder (`.NAME.partial`),
-/// renamed when complete, so that an interrupted write never leaves a truncated file
-/// behind. The one way lvs writes a whole file (the CLI's outputs, tuned missions, tables).
+/// renamed when complete, so that an interrupted or failed write never leaves a truncated
+/// file behind. The one way lvs writes a whole file (the CLI's outputs, tuned missions,
+/// tables). The file is not forced to the disk before the rename (no fsync, which cost
+/// 2-3 ms a file on this project's machines, a quarter of a short run's wall time): a crash
+/// of the machine itself, not of lvs, can lose an output just written, which a rerun
+/// makes again.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
@@ -49,9 +57,10 @@ pub fn write_atomically(
     })?;
     let tmp = dir.join(format!(".{}.partial", name.to_string_lossy()));
     let result = (|| -> std::io::Result<()> {
-        let mut file = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        let mut file =
+            std::io::BufWriter::with_capacity(WRITE_BUFFER_BYTES, std::fs::File::create(&tmp)?);
         write(&mut file)?;
-        file.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        file.into_inner().map_err(|e| e.into_error())?;
         std::fs::rename(&tmp, path)
     })();
     if result.is_err() {

@@ -76,6 +76,12 @@ pub fn altitude_and_ned(r_ecef: &Vector3) -> (f64, Matrix3) {
     (i.alt_m, i.dcm_ned_from_ecef())
 }
 
+/// The height above the ellipsoid at an ECEF position, m: [`ecef_to_geodetic`]'s height,
+/// the same bits, without the angles or the frame (a root finder's function).
+pub fn altitude_m(r_ecef: &Vector3) -> f64 {
+    Inversion::of(r_ecef).alt_m
+}
+
 /// Bowring's inversion up to the angles: the height, each angle as the pair its arc
 /// tangent takes, and their sines and cosines.
 struct Inversion {
@@ -212,6 +218,7 @@ mod tests {
             let (g, dcm) = ecef_to_geodetic_and_ned(&r);
             let (alt_m, dcm_alone) = altitude_and_ned(&r);
             assert_eq!(alt_m.to_bits(), g.alt_m.to_bits(), "{r:?}");
+            assert_eq!(altitude_m(&r).to_bits(), g.alt_m.to_bits(), "{r:?}");
             for (a, b) in dcm.iter().zip(dcm_alone.iter()) {
                 assert_eq!(a.to_bits(), b.to_bits(), "{r:?}");
             }

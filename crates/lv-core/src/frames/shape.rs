@@ -134,6 +134,16 @@ impl PlanetShape {
         }
     }
 
+    /// The height above the surface at a planet-fixed position, m: the same bits as
+    /// [`Self::ecef_to_geodetic`]'s.
+    #[inline]
+    pub fn altitude_m(&self, r_ecef: &Vector3) -> f64 {
+        match *self {
+            Self::Wgs84 => geodesy::altitude_m(r_ecef),
+            _ => self.altitude_and_ned(r_ecef).0,
+        }
+    }
+
     /// The offset of `point` from `origin` in the local NED frame at `origin` (north, east,
     /// down), m: the local tangent plane of a map about `origin` (for WGS-84, pymap3d's
     /// `geodetic2ned`).
@@ -318,6 +328,7 @@ mod tests {
                         assert!((g.alt_m - alt).abs() < 1e-6, "{shape:?} {p:?}");
                         let (alt_m, c_alone) = shape.altitude_and_ned(&r);
                         assert_eq!(alt_m.to_bits(), g.alt_m.to_bits());
+                        assert_eq!(shape.altitude_m(&r).to_bits(), g.alt_m.to_bits());
                         assert_eq!(c, c_alone);
                         let c_angles = shape.dcm_ned_from_ecef(g.lat_rad, g.lon_rad);
                         assert!((c - c_angles).norm() < 1e-12, "{shape:?} {p:?}");
