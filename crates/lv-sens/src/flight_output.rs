@@ -256,20 +256,30 @@ pub fn trajectory_columns_of(flight: &Flight) -> Vec<String> {
     columns
 }
 
-/// Writes `trajectory.csv` of `flight`: the header, then one [`TrajectoryLine`] per row
-/// (a [`FinnedTrajectoryLine`] when the vehicle has fins).
-pub fn write_trajectory<W: std::io::Write>(w: W, flight: &Flight) -> csv::Result<()> {
-    let mut out = crate::table::writer(w);
-    out.write_record(trajectory_columns_of(flight))?;
-    for r in &flight.rows {
-        if flight.has_fins {
-            out.serialize(FinnedTrajectoryLine::of(r, &flight.planet))?;
-        } else {
-            out.serialize(TrajectoryLine::of(r, &flight.planet))?;
-        }
+/// Writes `trajectory.csv` of `flight`: the header, then per row the cells of its
+/// [`TrajectoryLine`] (of its [`FinnedTrajectoryLine`] when the vehicle has fins), the same
+/// text as their serialization (tested), built cell by cell.
+pub fn write_trajectory<W: std::io::Write>(mut w: W, flight: &Flight) -> std::io::Result<()> {
+    let mut line = crate::table::LineWriter::default();
+    for column in trajectory_columns_of(flight) {
+        line.text(&column);
     }
-    out.flush()?;
-    Ok(())
+    line.end(&mut w)?;
+    for r in &flight.rows {
+        line.number(r.t_s);
+        line.text(&r.phase.to_string());
+        line.text(&r.stage.to_string());
+        for v in trajectory_numbers(r, &flight.planet) {
+            line.number(v);
+        }
+        if flight.has_fins {
+            for v in fin_numbers(r) {
+                line.number(v);
+            }
+        }
+        line.end(&mut w)?;
+    }
+    w.flush()
 }
 
 /// One event of `summary.json`.
@@ -614,6 +624,40 @@ mod tests {
         let m = Mission::default_mission().unwrap();
         let f = fly(&m, FlightOptions { dof: Dof::Three });
         (m, f)
+    }
+
+    #[test]
+    fn the_trajectory_file_is_its_lines_serialized() {
+        // The file written cell by cell against the csv crate's serialization of each
+        // row's TrajectoryLine (FinnedTrajectoryLine with fins), byte for byte.
+        let finned = Mission::from_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../missions/pegasus_xl.toml"),
+        )
+        .unwrap();
+        let (m, _) = flown();
+        for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
+            let f = fly(&m, FlightOptions { dof });
+            let mut written = Vec::new();
+            write_trajectory(&mut written, &f).unwrap();
+            let mut expected = crate::table::writer(Vec::new());
+            expected.write_record(trajectory_columns_of(&f)).unwrap();
+            for r in &f.rows {
+                if f.has_fins {
+                    expected
+                        .serialize(FinnedTrajectoryLine::of(r, &f.planet))
+                        .unwrap();
+                } else {
+                    expected
+                        .serialize(TrajectoryLine::of(r, &f.planet))
+                        .unwrap();
+                }
+            }
+            let expected = expected.into_inner().unwrap();
+            assert!(f.rows.len() > 100);
+            assert_eq!(f.has_fins, dof == Dof::Six);
+            assert!(written == expected, "{}", m.name);
+        }
     }
 
     #[test]

@@ -25,10 +25,71 @@ impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         if self.0.is_finite() {
             let mut buffer = ryu::Buffer::new();
-            let text = buffer.format_finite(self.0);
-            s.serialize_str(text.strip_suffix(".0").unwrap_or(text))
+            s.serialize_str(number_text(&mut buffer, self.0))
         } else {
             s.serialize_none()
+        }
+    }
+}
+
+/// The text of a finite number cell ([`Num`]), written in `buffer`.
+fn number_text(buffer: &mut ryu::Buffer, value: f64) -> &str {
+    let text = buffer.format_finite(value);
+    text.strip_suffix(".0").unwrap_or(text)
+}
+
+/// One CSV line built cell by cell, the same text as the `csv` crate's serialization of
+/// [`Num`] and [`Shown`] cells (a number's [`Num`] form, text quoted only when it must be):
+/// for the long tables (a trajectory's rows), where the serializer's per-cell quoting scan
+/// and copies were a third of a short run. Kept across lines: no allocation per line.
+#[derive(Default)]
+pub struct LineWriter {
+    line: String,
+    numbers: ryu::Buffer,
+}
+
+impl std::fmt::Debug for LineWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LineWriter")
+            .field("line", &self.line)
+            .finish()
+    }
+}
+
+impl LineWriter {
+    /// A number cell.
+    pub fn number(&mut self, value: f64) {
+        self.separate();
+        if value.is_finite() {
+            let text = number_text(&mut self.numbers, value);
+            self.line.push_str(text);
+        }
+    }
+
+    /// A text cell, quoted (quotes inside doubled) when it holds a comma, a quote or a
+    /// line break.
+    pub fn text(&mut self, value: &str) {
+        self.separate();
+        if value.contains([',', '"', '\n', '\r']) {
+            self.line.push('"');
+            self.line.push_str(&value.replace('"', "\"\""));
+            self.line.push('"');
+        } else {
+            self.line.push_str(value);
+        }
+    }
+
+    /// The line so far is ended and written to `w`, and a new one begun.
+    pub fn end(&mut self, w: &mut impl io::Write) -> io::Result<()> {
+        self.line.push('\n');
+        w.write_all(self.line.as_bytes())?;
+        self.line.clear();
+        Ok(())
+    }
+
+    fn separate(&mut self) {
+        if !self.line.is_empty() {
+            self.line.push(',');
         }
     }
 }
@@ -169,6 +230,32 @@ mod tests {
         let rec = r.records().next().unwrap().unwrap();
         assert_eq!(rec[1].parse::<f64>().unwrap(), -1e-7);
         assert_eq!(&rec[2], "key \"x\", bad");
+    }
+
+    #[test]
+    fn a_line_built_by_hand_is_the_serializer_s() {
+        let mut w = LineWriter::default();
+        let mut out = Vec::new();
+        for (value, reason) in [
+            (1.0, ""),
+            (f64::NAN, "a, b"),
+            (-1e-7, "key \"x\": bad"),
+            (0.1 + 0.2, "line\nbreak"),
+            (-0.0, "plain"),
+        ] {
+            w.number(3.0);
+            w.number(value);
+            w.text(reason);
+            w.end(&mut out).unwrap();
+            let by_serde = row_line(&Row {
+                case: 3,
+                value: Num(value),
+                reason,
+            })
+            .unwrap();
+            let text = String::from_utf8(std::mem::take(&mut out)).unwrap();
+            assert_eq!(text, by_serde + "\n");
+        }
     }
 
     #[test]

@@ -56,7 +56,7 @@ pub fn run(
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
     write_atomically(&out_dir.join("trajectory.csv"), |w| {
-        Ok(write_trajectory(w, &flight)?)
+        write_trajectory(w, &flight)
     })?;
     let fall_rows = if fall_trajectories {
         FallRows::EveryInterval
@@ -71,7 +71,7 @@ pub fn run(
         for fall in &falls {
             let f = fall.flight_in_mission_time(&mission);
             write_atomically(&out_dir.join(format!("fall_{}.csv", fall.body)), |w| {
-                Ok(write_trajectory(w, &f)?)
+                write_trajectory(w, &f)
             })?;
         }
     }

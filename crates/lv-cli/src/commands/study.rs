@@ -241,7 +241,7 @@ impl Study<'_> {
         let write_trajectory = |case: &Case, flight: &lv_core::flight::Flight| -> io::Result<()> {
             let dir = self.keep_trajectories.expect("hook set only with a folder");
             write_atomically(&dir.join(format!("case_{:06}.csv", case.index)), |w| {
-                Ok(write_trajectory(w, flight)?)
+                write_trajectory(w, flight)
             })
             .map_err(|e| io::Error::other(format!("{e:#}")))
         };

@@ -71,14 +71,19 @@ pub(crate) fn read_rows<const N: usize>(
     text: &str,
     expected: &[&str; N],
 ) -> Result<Vec<[f64; N]>, ModelError> {
+    // Fields are trimmed here, as slices, rather than by the reader (which rebuilds each
+    // record to trim it), and one record is read into again and again: the four Minotaur-I
+    // aerodynamic tables (550 kB) were half of a 3DOF `lvs run`.
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
-        .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
     let header = reader
-        .headers()
+        .byte_headers()
         .map_err(|e| ModelError::new(format!("cannot read the CSV header: {e}")))?;
-    let got: Vec<&str> = header.iter().collect();
+    let got: Vec<String> = header
+        .iter()
+        .map(|f| String::from_utf8_lossy(f.trim_ascii()).into_owned())
+        .collect();
     if got != expected.as_slice() {
         return Err(ModelError::new(format!(
             "CSV header must be `{}`, got `{}`",
@@ -86,9 +91,13 @@ pub(crate) fn read_rows<const N: usize>(
             got.join(",")
         )));
     }
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| ModelError::new(format!("CSV: {e}")))?;
+    // A row of N short numbers takes at least 2N bytes.
+    let mut rows = Vec::with_capacity(text.len() / (2 * N));
+    let mut record = csv::ByteRecord::new();
+    while reader
+        .read_byte_record(&mut record)
+        .map_err(|e| ModelError::new(format!("CSV: {e}")))?
+    {
         let line = record.position().map_or(0, |p| p.line());
         if record.len() != N {
             return Err(ModelError::new(format!(
@@ -98,14 +107,16 @@ pub(crate) fn read_rows<const N: usize>(
         }
         let mut row = [0.0; N];
         for (k, field) in record.iter().enumerate() {
-            row[k] = field
-                .parse::<f64>()
+            let field = field.trim_ascii();
+            row[k] = std::str::from_utf8(field)
                 .ok()
+                .and_then(|f| f.parse::<f64>().ok())
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
                     ModelError::new(format!(
-                        "CSV line {line}, column {}: not a finite number: {field:?}",
-                        expected[k]
+                        "CSV line {line}, column {}: not a finite number: {:?}",
+                        expected[k],
+                        String::from_utf8_lossy(field)
                     ))
                 })?;
         }
@@ -336,6 +347,31 @@ mod tests {
         assert!(e.reason.contains("header"), "{e}");
         let e = parse_aero_csv(&AERO.replace("0.25", "nan")).unwrap_err();
         assert!(e.reason.contains("finite"), "{e}");
+    }
+
+    #[test]
+    fn numeric_csv_rows_are_trimmed_and_comments_skipped_and_bad_lines_named() {
+        let text = "# a comment\n tau , level\n0, 1\n# between\n 1 ,0.5 \n\n2,0\n";
+        let rows = read_rows(text, &SHAPE_COLUMNS).unwrap();
+        assert_eq!(rows, vec![[0.0, 1.0], [1.0, 0.5], [2.0, 0.0]]);
+        let e = read_rows("tau,level\n0,1\n1,2,3\n", &SHAPE_COLUMNS).unwrap_err();
+        assert!(
+            e.reason.contains("line: 3") && e.reason.contains("3 fields"),
+            "{e}"
+        );
+        let e = read_rows("tau,level\n0,1\n1, x1 \n", &SHAPE_COLUMNS).unwrap_err();
+        assert_eq!(
+            e.reason,
+            "CSV line 3, column level: not a finite number: \"x1\""
+        );
+        let e = read_rows("tau,level\n0,\u{ff}\n", &SHAPE_COLUMNS).unwrap_err();
+        assert!(
+            e.reason.contains("column level: not a finite number"),
+            "{e}"
+        );
+        let e = read_rows("tau,lvl\n0,1\n", &SHAPE_COLUMNS).unwrap_err();
+        assert_eq!(e.reason, "CSV header must be `tau,level`, got `tau,lvl`");
+        assert!(read_rows("tau,level\n", &SHAPE_COLUMNS).is_err());
     }
 
     #[test]
