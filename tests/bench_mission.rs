@@ -90,3 +90,39 @@ fn power_off_aero_without_the_power_on_aero_is_refused_by_its_key() {
     .unwrap_err();
     assert_eq!(e.key_path, "vehicle.stage[0].aero_power_off", "{e}");
 }
+
+#[test]
+fn a_power_off_table_moves_with_the_mission_written_elsewhere() {
+    // The one-stage file with its coast given as a table: written into another folder
+    // (as `lvs target` and Python's Mission.to_toml do), the power-off table's path is
+    // rewritten with the others, so the moved mission still builds and flies the same.
+    let bench = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/bench");
+    let text = std::fs::read_to_string(bench.join("one_stage_1000s.toml")).unwrap();
+    let off = "aero_power_off = { ballistic_coefficient_kg_m2 = 100.0 }";
+    assert!(text.contains(off));
+    let text = text.replace(
+        off,
+        "aero_power_off = { table_csv = \"aero_burn.csv\", reference_area_m2 = 0.19634954084936207, reference_length_m = 0.5, moment_reference_x_m = 2.5 }",
+    );
+    let doc = lv_core::mission::MissionDocument::from_toml_str(
+        &text,
+        "power_off_table.toml",
+        lv_core::mission::FileSource::Directory(bench.clone()),
+    )
+    .unwrap();
+    let elsewhere = std::env::temp_dir().join(format!("lvs_power_off_{}", std::process::id()));
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let (moved, tables) = doc.relocated(&elsewhere).unwrap();
+    assert!(
+        tables.is_empty(),
+        "tables on disk are referred to, not copied"
+    );
+    let (here, there) = (doc.build().unwrap(), moved.build());
+    std::fs::remove_dir_all(&elsewhere).unwrap();
+    let there = there.unwrap();
+    assert!(there.vehicle.stages[0].aero_power_off.is_some());
+    assert_eq!(
+        here.vehicle.stages[0].aero_power_off,
+        there.vehicle.stages[0].aero_power_off
+    );
+}

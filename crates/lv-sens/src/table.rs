@@ -41,10 +41,12 @@ fn number_text(buffer: &mut ryu::Buffer, value: f64) -> &str {
 /// One CSV line built cell by cell, the same text as the `csv` crate's serialization of
 /// [`Num`] and [`Shown`] cells (a number's [`Num`] form, text quoted only when it must be):
 /// for the long tables (a trajectory's rows), where the serializer's per-cell quoting scan
-/// and copies were a third of a short run. Kept across lines: no allocation per line.
+/// and copies were a fifth of a short run. Kept across lines: no allocation per line.
 #[derive(Default)]
 pub struct LineWriter {
     line: String,
+    /// Whether the line has a cell yet (an empty first cell leaves `line` empty).
+    has_cell: bool,
     numbers: ryu::Buffer,
 }
 
@@ -84,13 +86,15 @@ impl LineWriter {
         self.line.push('\n');
         w.write_all(self.line.as_bytes())?;
         self.line.clear();
+        self.has_cell = false;
         Ok(())
     }
 
     fn separate(&mut self) {
-        if !self.line.is_empty() {
+        if self.has_cell {
             self.line.push(',');
         }
+        self.has_cell = true;
     }
 }
 
@@ -256,6 +260,12 @@ mod tests {
             let text = String::from_utf8(std::mem::take(&mut out)).unwrap();
             assert_eq!(text, by_serde + "\n");
         }
+        // An empty first cell still has its separator after it.
+        w.number(f64::NAN);
+        w.text("");
+        w.number(2.0);
+        w.end(&mut out).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), ",,2\n");
     }
 
     #[test]

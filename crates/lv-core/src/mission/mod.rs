@@ -366,8 +366,8 @@ impl MissionDocument {
     }
 
     /// The tables this document names, as (key path, path as written): every stage's
-    /// `aero.table_csv`, `motor.thrust_shape.csv`, `mass_model.csv` and
-    /// `control.fins.table_csv`, and the wind's
+    /// `aero.table_csv`, `aero_power_off.table_csv`, `motor.thrust_shape.csv`,
+    /// `mass_model.csv` and `control.fins.table_csv`, and the wind's
     /// `environment.wind.profile_csv`.
     pub fn table_fields(&self) -> Vec<(KeyPath, String)> {
         let stages = self
@@ -379,6 +379,7 @@ impl MissionDocument {
         for (i, stage) in stages.into_iter().flatten().enumerate() {
             for field in [
                 "aero.table_csv",
+                "aero_power_off.table_csv",
                 "motor.thrust_shape.csv",
                 "mass_model.csv",
                 "control.fins.table_csv",
