@@ -35,8 +35,16 @@ pub struct FinAuthority {
 /// Attitude error as the small rotation (body axes, rad) that takes the body to the command.
 pub fn attitude_error_body(q_cmd_from_ecef: &Quaternion, q_body_from_ecef: &Quaternion) -> Vector3 {
     // q_cmd_from_body has rotation matrix C_cmd/body = I − [φ×] for a frame rotation φ of
-    // the body, i.e. it is the active rotation by −φ.
-    -(q_cmd_from_ecef * q_body_from_ecef.inverse()).scaled_axis()
+    // the body, i.e. it is the active rotation by −φ. Its scaled axis: the angle
+    // 2 atan2(|v|, |w|) along ±v, the sign of w (the shorter way round).
+    let q = (q_cmd_from_ecef * q_body_from_ecef.inverse()).into_inner();
+    let n = q.imag().norm();
+    if n == 0.0 {
+        return Vector3::zeros();
+    }
+    let angle = 2.0 * crate::math::atan2(n, q.w.abs());
+    let toward = if q.w >= 0.0 { -angle } else { angle };
+    q.imag() * (toward / n)
 }
 
 /// Effector commands for attitude error `error_rad` and rate error `rate_rad_s` (the body
@@ -104,6 +112,36 @@ mod tests {
     use super::*;
     use crate::frames::{quat_from_euler321, Euler321};
     use crate::vehicle::TvcKind;
+
+    /// The error is the rotation vector of q_cmd · q_body⁻¹, negated: nalgebra's
+    /// `scaled_axis`, to rounding, for small and large errors (up to 179°) about every axis.
+    #[test]
+    fn attitude_error_is_the_scaled_axis_of_the_relative_rotation() {
+        let body = quat_from_euler321(&Euler321 {
+            yaw_rad: 1.1,
+            pitch_rad: 0.4,
+            roll_rad: -0.3,
+        });
+        assert_eq!(attitude_error_body(&body, &body), Vector3::zeros());
+        for (k, angle) in [1e-9, 1e-4, 0.02, 0.7, 2.0, 3.12].into_iter().enumerate() {
+            for axis in [
+                Vector3::x(),
+                Vector3::y(),
+                Vector3::z(),
+                Vector3::new(0.3, -0.5, 0.8),
+            ] {
+                let turn =
+                    Quaternion::from_scaled_axis(axis.normalize() * angle * [1.0, -1.0][k % 2]);
+                let cmd = turn * body;
+                let expected = -(cmd * body.inverse()).scaled_axis();
+                let got = attitude_error_body(&cmd, &body);
+                assert!(
+                    (got - expected).norm() <= 4e-16 * (1.0 + angle),
+                    "{angle} {axis:?}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn error_sign_and_deflection_sign_make_a_restoring_moment() {

@@ -146,6 +146,10 @@ pub struct PhaseContext<'a> {
     /// Mass properties of everything attached except the active stage (see
     /// [`PhaseContext::new`]).
     pub fixed_mass: MassProperties,
+    /// [`PhaseContext::fixed_mass`] with the active stage's inert part where its mass model
+    /// keeps one apart ([`crate::vehicle::Stage::inert_properties`]); `fixed_mass` itself
+    /// otherwise.
+    pub fixed_and_active_inert: MassProperties,
     /// Ignition time of each stage, s (infinite while an event-triggered one has not
     /// fired); one entry per stage.
     pub ignition_s: &'a [f64],
@@ -200,6 +204,10 @@ impl<'a> PhaseContext<'a> {
                 parts.push(s.mass_properties(remaining[i]));
             }
         }
+        let fixed_mass = MassProperties::combine(&parts);
+        let fixed_and_active_inert = active_stage
+            .and_then(|k| v.stages[k].inert_properties())
+            .map_or(fixed_mass, |inert| fixed_mass.with(&inert));
         Self {
             mission,
             guidance,
@@ -210,7 +218,8 @@ impl<'a> PhaseContext<'a> {
             active_burning: active_stage.is_some(),
             fairing_on,
             on_pad,
-            fixed_mass: MassProperties::combine(&parts),
+            fixed_mass,
+            fixed_and_active_inert,
             ignition_s,
             shutdown_s,
             boosters,
@@ -237,7 +246,7 @@ impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
     /// [`derivative`] without building its [`Diagnostics`] (the equations inlined, so that
     /// what only the diagnostics need is not computed and nothing is copied out).
     fn rate(&self, t_s: f64, y: &StateVector) -> Result<StateVector, FlightError> {
-        match evaluate(self, t_s, y) {
+        match evaluate::<false>(self, t_s, y) {
             Ok((dx, _)) => Ok(dx),
             Err(e) => Err(e),
         }
@@ -383,7 +392,11 @@ fn core_stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
             let since = t_s.min(ctx.shutdown_s[k]) - ctx.ignition_s[k];
             let remaining = stage_propellant_kg(stage, since, ctx.restart.as_ref());
             match ctx.dof {
-                Dof::Six => stage.mass_properties_with(&ctx.fixed_mass, remaining),
+                Dof::Six => stage.mass_properties_with(
+                    &ctx.fixed_mass,
+                    &ctx.fixed_and_active_inert,
+                    remaining,
+                ),
                 Dof::Three => MassProperties {
                     mass_kg: ctx.fixed_mass.mass_kg + stage.inert_mass_kg() + remaining,
                     ..ctx.fixed_mass
@@ -484,13 +497,14 @@ pub fn derivative(
     t_s: f64,
     x: &StateVector,
 ) -> Result<(StateVector, Diagnostics), FlightError> {
-    evaluate(ctx, t_s, x)
+    evaluate::<true>(ctx, t_s, x)
 }
 
 /// The equations of motion, inlined into [`derivative`] and into the integrator's
-/// [`OdeSystem::rate`].
+/// [`OdeSystem::rate`]. Without `DIAGNOSTICS` (the rate alone) what only the diagnostics
+/// need is not computed: their 3DOF attitude quaternion is then the identity.
 #[inline(always)]
-fn evaluate(
+fn evaluate<const DIAGNOSTICS: bool>(
     ctx: &PhaseContext,
     t_s: f64,
     x: &StateVector,
@@ -554,7 +568,7 @@ fn evaluate(
         let w = m.wind.velocity_ned_mps(alt_geodetic_m);
         (w, v_ecef - c_ned_ecef.tr_mul(&w))
     };
-    let q_cmd = ctx.guidance.command(
+    let command = ctx.guidance.command(
         ctx.mode,
         t_s,
         &r_ecef,
@@ -563,8 +577,17 @@ fn evaluate(
         &c_ned_ecef,
         thrust_n / mass.mass_kg,
     );
-    let q_flown = rigid.map_or(q_cmd, |s| s.q_body_from_ecef);
-    let c_body_ecef = dcm_from_quat(&q_flown);
+    // The attitude flown: the state's in 6DOF, the command in 3DOF (as the DCM its law
+    // built, or from its quaternion).
+    let c_body_ecef = match &rigid {
+        Some(s) => dcm_from_quat(&s.q_body_from_ecef),
+        None => command.dcm(),
+    };
+    let q_flown = match &rigid {
+        Some(s) => s.q_body_from_ecef,
+        None if DIAGNOSTICS => command.quat(),
+        None => Quaternion::identity(),
+    };
     let v_air_body = c_body_ecef * v_air_ecef;
     let speed = v_air_body.norm();
     let mach = mach_number(speed, air.speed_of_sound_m_s);
@@ -613,8 +636,8 @@ fn evaluate(
         // its sines.
         Vector3::new(thrust_n, thrust_n * -0.0, thrust_n * 0.0)
     } else {
-        let (sp, cp) = tvc_rad[0].sin_cos();
-        let (sy, cy) = tvc_rad[1].sin_cos();
+        let (sp, cp) = crate::math::sin_cos(tvc_rad[0]);
+        let (sy, cy) = crate::math::sin_cos(tvc_rad[1]);
         thrust_n * Vector3::new(cp * cy, -sy, sp * cy)
     };
     let lever_body = Vector3::new(x_nozzle_m, 0.0, 0.0) - mass.cg_body_m;
@@ -665,7 +688,7 @@ fn evaluate(
             &m.autopilot,
             &limits,
             authority.as_ref(),
-            &attitude_error_body(&q_cmd, &s.q_body_from_ecef),
+            &attitude_error_body(&command.quat(), &s.q_body_from_ecef),
             &w_error,
             j,
             thrust_n,

@@ -13,7 +13,7 @@ use crate::dynamics::{
 };
 use crate::error::FlightError;
 use crate::frames::{
-    dcm_from_quat, euler321_from_quat, flight_path_angle_rad, heading_rad, quat_from_dcm,
+    dcm_from_quat, euler321_from_dcm, flight_path_angle_rad, heading_rad, quat_from_dcm,
     quat_from_euler321, total_angle_of_attack_rad, EarthRotation, Euler321, Geodetic, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode, GuidancePhase};
@@ -524,6 +524,8 @@ struct Simulation<'m> {
     adaptive_options: StepOptions<STATE_LEN>,
     /// Mass properties of the attached parts other than the active stage.
     fixed_mass: crate::vehicle::MassProperties,
+    /// The same with the active stage's inert part (see [`PhaseContext`]).
+    fixed_and_active_inert: crate::vehicle::MassProperties,
     /// The active stage has not burnt out yet.
     active_burning: bool,
     /// Ignition time of each stage, s (infinite until an event-triggered one fires).
@@ -691,6 +693,7 @@ impl<'m> Simulation<'m> {
                 accept_at_min_step: true,
             },
             fixed_mass: crate::vehicle::MassProperties::zero(),
+            fixed_and_active_inert: crate::vehicle::MassProperties::zero(),
             active_burning: !dropped,
             shutdown_s: vec![f64::INFINITY; mission.vehicle.stages.len()],
             boosters: vec![
@@ -748,6 +751,7 @@ impl<'m> Simulation<'m> {
             fairing_on: self.fairing_on,
             on_pad: self.on_pad,
             fixed_mass: self.fixed_mass,
+            fixed_and_active_inert: self.fixed_and_active_inert,
             ignition_s: &self.ignition_s,
             shutdown_s: &self.shutdown_s,
             boosters: &self.boosters,
@@ -757,7 +761,7 @@ impl<'m> Simulation<'m> {
 
     /// Recomputes the constant part of the mass properties after staging or jettison.
     fn refresh_fixed_mass(&mut self) {
-        self.fixed_mass = PhaseContext::new(
+        let context = PhaseContext::new(
             self.mission,
             &self.guidance,
             &self.mode,
@@ -769,8 +773,9 @@ impl<'m> Simulation<'m> {
             &self.ignition_s,
             &self.shutdown_s,
             &self.boosters,
-        )
-        .fixed_mass;
+        );
+        self.fixed_mass = context.fixed_mass;
+        self.fixed_and_active_inert = context.fixed_and_active_inert;
     }
 
     /// The condition events watched in the current configuration.
@@ -2105,7 +2110,8 @@ impl<'m> Simulation<'m> {
         let c_ned = d.dcm_ned_from_ecef;
         let v_inertial_ecef = self.v_inertial_ecef(&s);
         let v_ned = c_ned * s.v_ecef;
-        let q_body_from_ned = d.q_body_from_ecef * quat_from_dcm(&c_ned).inverse();
+        // C_body_ned = C_body_ecef · C_ned_ecefᵀ (no quaternion of the NED frame).
+        let c_body_ned = dcm_from_quat(&d.q_body_from_ecef) * c_ned.transpose();
         TrajectoryRow {
             t_s,
             phase: self.mode.phase(),
@@ -2117,7 +2123,7 @@ impl<'m> Simulation<'m> {
             gamma_rel_rad: flight_path_angle_rad(&v_ned),
             gamma_inertial_rad: flight_path_angle_rad(&(c_ned * v_inertial_ecef)),
             heading_rad: heading_rad(&v_ned),
-            euler_ned: euler321_from_quat(&q_body_from_ned),
+            euler_ned: euler321_from_dcm(&c_body_ned),
         }
     }
 

@@ -4,8 +4,8 @@
 
 use crate::closed_loop::{FixedPlane, Steering};
 use crate::frames::{
-    dcm_from_quat, quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, EarthRotation,
-    Euler321, Matrix3, Quaternion, Vector3,
+    dcm_from_quat, dcm_from_x_axis_zero_roll, quat_from_dcm, quat_from_euler321, Attitude,
+    EarthRotation, Euler321, Matrix3, Quaternion, Vector3,
 };
 use crate::model::{Mission, SteeringLaw};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -154,8 +154,9 @@ pub struct Guidance {
     pitchover_end_s: f64,
     pitchover_angle_rad: f64,
     earth: EarthRotation,
-    /// Inclination the in-plane steering aims at, rad (None: hold the launch azimuth).
-    aim_inclination_rad: Option<f64>,
+    /// Cosine of the inclination the in-plane steering aims at (None: hold the launch
+    /// azimuth); the law needs only the cosine, taken once here.
+    aim_cos_inclination: Option<f64>,
     /// The launch inertial frame: the launch site's NED frame at lift-off, fixed in ECI.
     q_launch_ned_from_eci: Quaternion,
     /// The plane fixed in ECI at lift-off that holds the launch site's vertical (through
@@ -197,9 +198,10 @@ impl Guidance {
             pitchover_end_s: f.pitchover.map_or(1.0, |p| p.end_s),
             pitchover_angle_rad: f.pitchover.map_or(0.0, |p| p.angle_rad),
             earth: mission.earth_rotation,
-            aim_inclination_rad: f
+            aim_cos_inclination: f
                 .steering_inclination_rad
-                .or(mission.target.map(|t| t.inclination_rad)),
+                .or(mission.target.map(|t| t.inclination_rad))
+                .map(f64::cos),
             q_launch_ned_from_eci: quat_from_dcm(&c_ned_from_eci),
             launch_plane: FixedPlane {
                 normal_eci,
@@ -321,11 +323,13 @@ impl Guidance {
         quat_from_dcm(&self.earth.dcm_ecef_from_eci(t_s))
     }
 
-    /// The commanded attitude `q_body_from_ecef` at time `t_s` and state (`r_ecef`, `v_ecef`),
+    /// The commanded attitude `body_from_ecef` at time `t_s` and state (`r_ecef`, `v_ecef`),
     /// with `v_air_ecef` the air-relative velocity (the gravity turn flies along it, at
     /// zero angle of attack and sideslip; equal to `v_ecef` in calm air) and `c_ned_ecef` the
     /// NED frame at the current position (the caller has both); `accel_m_s2` is the current
-    /// thrust acceleration (for the inclination steering).
+    /// thrust acceleration (for the inclination steering). It comes in the form its law
+    /// builds it: a DCM where the law gives the body x axis, a quaternion where it gives
+    /// angles.
     #[allow(clippy::too_many_arguments)]
     pub fn command(
         &self,
@@ -336,16 +340,18 @@ impl Guidance {
         v_air_ecef: &Vector3,
         c_ned_ecef: &Matrix3,
         accel_m_s2: f64,
-    ) -> Quaternion {
+    ) -> Attitude {
         let c_ned_ecef = *c_ned_ecef;
         // The NED frame's quaternion only where a law is given in NED angles (most
         // evaluations need none).
         let ned = |yaw_rad: f64, pitch_rad: f64| {
-            quat_from_euler321(&Euler321 {
-                yaw_rad,
-                pitch_rad,
-                roll_rad: 0.0,
-            }) * quat_from_dcm(&c_ned_ecef)
+            Attitude::Quat(
+                quat_from_euler321(&Euler321 {
+                    yaw_rad,
+                    pitch_rad,
+                    roll_rad: 0.0,
+                }) * quat_from_dcm(&c_ned_ecef),
+            )
         };
         match mode {
             GuidanceMode::Vertical => ned(self.azimuth_rad, FRAC_PI_2),
@@ -362,11 +368,11 @@ impl Guidance {
                     // At rest or straight up: the launch azimuth sets the roll.
                     ned(self.azimuth_rad, FRAC_PI_2)
                 } else {
-                    quat_from_x_axis_zero_roll(&(v_air_ecef / speed), &down_ecef)
+                    Attitude::Dcm(dcm_from_x_axis_zero_roll(&(v_air_ecef / speed), &down_ecef))
                 }
             }
             GuidanceMode::InertialHold { q_body_from_eci } => {
-                q_body_from_eci * self.q_ecef_from_eci(t_s).inverse()
+                Attitude::Quat(q_body_from_eci * self.q_ecef_from_eci(t_s).inverse())
             }
             GuidanceMode::PitchProgram { time_s, pitch_rad } => {
                 let pitch = interpolate(time_s, pitch_rad, t_s);
@@ -376,11 +382,11 @@ impl Guidance {
                 time_s,
                 pitch_rad,
                 yaw_rad,
-            } => self.launch_attitude(
+            } => Attitude::Quat(self.launch_attitude(
                 interpolate(time_s, pitch_rad, t_s),
                 interpolate(time_s, yaw_rad, t_s),
                 t_s,
-            ),
+            )),
             GuidanceMode::BilinearTangent {
                 origin_s,
                 a,
@@ -392,11 +398,14 @@ impl Guidance {
                 let tau = t_s - origin_s;
                 // atan2 keeps θ continuous where the denominator passes through zero.
                 let pitch = (a + b_per_s * tau).atan2(c + d_per_s * tau);
-                self.launch_attitude(pitch, *yaw_rad, t_s)
+                Attitude::Quat(self.launch_attitude(pitch, *yaw_rad, t_s))
             }
             GuidanceMode::ClosedLoop { steering } => {
                 let dir_ecef = self.earth.dcm_ecef_from_eci(t_s) * steering.direction_eci(t_s);
-                quat_from_x_axis_zero_roll(&dir_ecef, &c_ned_ecef.row(2).transpose())
+                Attitude::Dcm(dcm_from_x_axis_zero_roll(
+                    &dir_ecef,
+                    &c_ned_ecef.row(2).transpose(),
+                ))
             }
             GuidanceMode::LocalHorizontal { pitch_offset_rad } => self.in_plane(
                 *pitch_offset_rad,
@@ -437,9 +446,9 @@ impl Guidance {
         v_ecef: &Vector3,
         accel_m_s2: f64,
         c_ned_ecef: &crate::frames::Matrix3,
-        ned: &dyn Fn(f64, f64) -> Quaternion,
-    ) -> Quaternion {
-        let Some(inclination) = self.aim_inclination_rad else {
+        ned: &dyn Fn(f64, f64) -> Attitude,
+    ) -> Attitude {
+        let Some(cos_inclination) = self.aim_cos_inclination else {
             return ned(self.azimuth_rad, pitch_rad);
         };
         let _ = t_s;
@@ -450,32 +459,25 @@ impl Guidance {
         let east = Vector3::z().cross(&up).normalize();
         let north = up.cross(&east);
         let v_h = v_i - v_i.dot(&up) * up;
-        let heading_v = v_h.dot(&east).atan2(v_h.dot(&north));
-        let cos_lat = (1.0 - up.z * up.z).sqrt();
-        let s = (inclination.cos() / cos_lat).clamp(-1.0, 1.0);
-        // Angles here stay within (−3π, 3π): wrap by one turn at most, without fmod.
-        let wrap = |a: f64| {
-            use std::f64::consts::{PI, TAU};
-            if a > PI {
-                a - TAU
-            } else if a < -PI {
-                a + TAU
-            } else {
-                a
-            }
-        };
-        let a = s.asin();
-        let b = std::f64::consts::PI - a;
-        // The two headings with the target inclination; sin is `s` for both, cos ±√(1−s²).
-        let c = (1.0 - s * s).sqrt();
-        let (target, cos_target) = if wrap(a - heading_v).abs() <= wrap(b - heading_v).abs() {
-            (a, c)
+        // The velocity's heading h as the pair (cos h, sin h)·|v_h| (north if it has no
+        // horizontal part, as atan2(0, 0) = 0 would give).
+        let speed_h = v_h.norm();
+        let (hn, he) = if speed_h > 0.0 {
+            (v_h.dot(&north), v_h.dot(&east))
         } else {
-            (b, -c)
+            (1.0, 0.0)
         };
-        let error = wrap(target - heading_v);
+        let cos_lat = (1.0 - up.z * up.z).sqrt();
+        // The two headings with the target inclination, a = asin(s) and π − a: sin is `s`
+        // for both, cos ±c. The nearer to h is the one whose cos(target − h) is larger,
+        // c·cos h against −c·cos h: a where the velocity heads north of east–west.
+        let s = (cos_inclination / cos_lat).clamp(-1.0, 1.0);
+        let c = (1.0 - s * s).sqrt();
+        let cos_target = if c * hn >= 0.0 { c } else { -c };
+        // target − h in (−π, π], from its sine and cosine (scaled alike by |v_h|).
+        let error = crate::math::atan2(s * hn - cos_target * he, cos_target * hn + s * he);
         let yaw = if accel_m_s2 > 1e-3 {
-            (v_h.norm() * error / (accel_m_s2 * PLANE_STEERING_TIME_S))
+            (speed_h * error / (accel_m_s2 * PLANE_STEERING_TIME_S))
                 .clamp(-PLANE_STEERING_MAX_RAD, PLANE_STEERING_MAX_RAD)
         } else {
             0.0
@@ -485,13 +487,14 @@ impl Guidance {
         let horizontal = if yaw == 0.0 {
             along
         } else {
-            let (sy, cy) = yaw.sin_cos();
+            let (sy, cy) = crate::math::sin_cos(yaw);
             cy * along + sy * along.cross(&up)
         };
-        let dir_ecef = pitch_rad.cos() * horizontal + pitch_rad.sin() * up;
+        let (sin_pitch, cos_pitch) = crate::math::sin_cos(pitch_rad);
+        let dir_ecef = cos_pitch * horizontal + sin_pitch * up;
         let _ = ned;
         let down_ecef = c_ned_ecef.row(2).transpose();
-        quat_from_x_axis_zero_roll(&dir_ecef, &down_ecef)
+        Attitude::Dcm(dcm_from_x_axis_zero_roll(&dir_ecef, &down_ecef))
     }
 }
 

@@ -22,6 +22,7 @@ pub mod guidance;
 pub mod iip;
 pub mod impact;
 pub mod integrate;
+pub mod math;
 pub mod mission;
 pub mod model;
 pub mod navigation;

@@ -18,7 +18,7 @@ pub fn heading_rad(v_ned: &Vector3) -> f64 {
 
 /// Angle of attack α = atan2(w, u) of the air-relative velocity in body components, rad.
 pub fn angle_of_attack_rad(v_air_body: &Vector3) -> f64 {
-    v_air_body.z.atan2(v_air_body.x)
+    crate::math::atan2(v_air_body.z, v_air_body.x)
 }
 
 /// Sideslip β = asin(v / |V|) of the air-relative velocity in body components, rad.

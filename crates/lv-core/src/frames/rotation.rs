@@ -98,19 +98,51 @@ pub fn euler321_from_quat(q: &Quaternion) -> Euler321 {
     euler321_from_dcm(&dcm_from_quat(q))
 }
 
-/// The attitude `q_b_from_a` whose x axis is the unit vector `x_a` and whose roll is zero
+/// The attitude `dcm_b_from_a` whose x axis is the unit vector `x_a` and whose roll is zero
 /// about it with respect to `down_a` (the y axis horizontal, perpendicular to `x_a` and
 /// `down_a`): the same attitude as Euler angles (heading of `x_a`, its elevation, 0)
 /// relative to a local NED frame whose down axis is `down_a`, without trigonometry.
 /// `x_a` must not be parallel to `down_a`.
-pub fn quat_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Quaternion {
+pub fn dcm_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Matrix3 {
     let y = down_a.cross(x_a).normalize();
     let z = x_a.cross(&y);
-    quat_from_dcm(&Matrix3::from_rows(&[
-        x_a.transpose(),
-        y.transpose(),
-        z.transpose(),
-    ]))
+    Matrix3::from_rows(&[x_a.transpose(), y.transpose(), z.transpose()])
+}
+
+/// [`dcm_from_x_axis_zero_roll`] as the quaternion `q_b_from_a`.
+pub fn quat_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Quaternion {
+    quat_from_dcm(&dcm_from_x_axis_zero_roll(x_a, down_a))
+}
+
+/// An attitude `b_from_a` in the form that built it, a DCM or a quaternion: the other form
+/// is computed only where it is asked for (the 3DOF equations need only the DCM, the
+/// autopilot only the quaternion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Attitude {
+    /// As `dcm_b_from_a`.
+    Dcm(Matrix3),
+    /// As `q_b_from_a`.
+    Quat(Quaternion),
+}
+
+impl Attitude {
+    /// `q_b_from_a`.
+    #[inline]
+    pub fn quat(&self) -> Quaternion {
+        match self {
+            Self::Dcm(c) => quat_from_dcm(c),
+            Self::Quat(q) => *q,
+        }
+    }
+
+    /// `dcm_b_from_a`.
+    #[inline]
+    pub fn dcm(&self) -> Matrix3 {
+        match self {
+            Self::Dcm(c) => *c,
+            Self::Quat(q) => dcm_from_quat(q),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -67,6 +67,39 @@ impl MassProperties {
         })
     }
 
+    /// The rigid combination of this body and `other`, as [`MassProperties::combine`] of the
+    /// two (to rounding) in the two-body form: J = J₁ + J₂ + μ (|d|² E − d dᵀ) about the
+    /// common centre, with μ = m₁m₂/(m₁ + m₂) and d = c₁ − c₂ (one outer product, not two).
+    #[inline]
+    pub fn with(&self, other: &MassProperties) -> Self {
+        if other.mass_kg <= 0.0 {
+            return if self.mass_kg > 0.0 {
+                *self
+            } else {
+                Self::zero()
+            };
+        }
+        if self.mass_kg <= 0.0 {
+            return *other;
+        }
+        let mass_kg = self.mass_kg + other.mass_kg;
+        let cg_body_m = (self.mass_kg * self.cg_body_m + other.mass_kg * other.cg_body_m) / mass_kg;
+        let reduced_kg = self.mass_kg * other.mass_kg / mass_kg;
+        let d = self.cg_body_m - other.cg_body_m;
+        let d2 = d.norm_squared();
+        let inertia_cg_kg_m2 = Matrix3::from_fn(|i, j| {
+            let delta = if i == j { d2 } else { 0.0 };
+            self.inertia_cg_kg_m2[(i, j)]
+                + other.inertia_cg_kg_m2[(i, j)]
+                + reduced_kg * (delta - d[i] * d[j])
+        });
+        Self {
+            mass_kg,
+            cg_body_m,
+            inertia_cg_kg_m2,
+        }
+    }
+
     /// The rigid combination of several bodies: total mass, mass-weighted centre, and the
     /// inertia of all about that centre. Zero-mass parts contribute nothing.
     /// Takes a slice and allocates nothing: it runs at every integrator step.
@@ -241,6 +274,39 @@ impl MassTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The two-body form agrees with the general combination (the parallel-axis theorem
+    /// about the common centre, part by part), off-axis centres and a full tensor included,
+    /// and a massless part changes nothing.
+    #[test]
+    fn a_pair_combines_as_the_general_combination_does() {
+        let a = MassProperties {
+            mass_kg: 11_500.0,
+            cg_body_m: Vector3::new(7.3, 0.02, -0.01),
+            inertia_cg_kg_m2: Matrix3::new(
+                3_900.0, 12.0, -7.0, 12.0, 61_000.0, 3.0, -7.0, 3.0, 60_500.0,
+            ),
+        };
+        let b = PropellantGrain {
+            loaded_mass_kg: 20_800.0,
+            outer_radius_m: 0.8,
+            length_m: 7.0,
+            x_aft_m: 0.6,
+        }
+        .properties(9_000.0);
+        for (x, y) in [(a, b), (b, a)] {
+            let pair = x.with(&y);
+            let general = MassProperties::combine(&[x, y]);
+            assert!((pair.mass_kg - general.mass_kg).abs() <= 1e-12 * general.mass_kg);
+            assert!((pair.cg_body_m - general.cg_body_m).norm() <= 1e-13);
+            let scale = general.inertia_cg_kg_m2.norm();
+            assert!((pair.inertia_cg_kg_m2 - general.inertia_cg_kg_m2).norm() <= 1e-13 * scale);
+        }
+        let none = MassProperties::point(0.0, 3.0);
+        assert_eq!(a.with(&none), a);
+        assert_eq!(none.with(&a), a);
+        assert_eq!(none.with(&none), MassProperties::zero());
+    }
 
     #[test]
     fn a_tank_drains_from_the_top_as_a_solid_cylinder_column() {

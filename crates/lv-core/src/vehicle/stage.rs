@@ -82,23 +82,36 @@ impl Stage {
         self.gross_mass_kg - self.propulsion.propellant_mass_kg()
     }
 
-    /// Mass properties of this stage with `propellant_remaining_kg` on board together with
-    /// `rest` (everything else attached): for the geometry model its inert shell, its grain
-    /// and the rest combined at once, one combination rather than two (the 6DOF stack at
-    /// every derivative).
+    /// The stage's part that does not burn, where its mass model keeps it apart from the
+    /// propellant (the shell of the geometry and tank models); `None` for a table or a
+    /// rigid stage.
+    pub fn inert_properties(&self) -> Option<MassProperties> {
+        match &self.mass_model {
+            StageMassModel::Geometry { inert, .. } | StageMassModel::Tank { inert, .. } => {
+                Some(*inert)
+            }
+            StageMassModel::Table(_) | StageMassModel::Rigid(_) => None,
+        }
+    }
+
+    /// The stage's mass properties with `propellant_remaining_kg` on board combined with
+    /// `rest` (everything else attached). `rest_and_inert` is `rest` already combined with
+    /// [`Stage::inert_properties`] where there are any (the 6DOF stack at every derivative:
+    /// the constant parts are combined once per phase, the propellant added to them here).
     pub fn mass_properties_with(
         &self,
         rest: &MassProperties,
+        rest_and_inert: &MassProperties,
         propellant_remaining_kg: f64,
     ) -> MassProperties {
         match &self.mass_model {
-            StageMassModel::Geometry { inert, grain } => {
-                MassProperties::combine(&[*rest, *inert, grain.properties(propellant_remaining_kg)])
+            StageMassModel::Geometry { grain, .. } => {
+                rest_and_inert.with(&grain.properties(propellant_remaining_kg))
             }
-            StageMassModel::Tank { inert, tank } => {
-                MassProperties::combine(&[*rest, *inert, tank.properties(propellant_remaining_kg)])
+            StageMassModel::Tank { tank, .. } => {
+                rest_and_inert.with(&tank.properties(propellant_remaining_kg))
             }
-            _ => MassProperties::combine(&[*rest, self.mass_properties(propellant_remaining_kg)]),
+            _ => rest.with(&self.mass_properties(propellant_remaining_kg)),
         }
     }
 
