@@ -171,6 +171,9 @@ struct BodyPasses {
     columns: BodyColumns,
     status_counts: BTreeMap<String, usize>,
     origin: Option<Geodetic>,
+    /// The origin's latitude and longitude as the CSV gives them, deg (the summary reports
+    /// these, not their round trip through radians, which may move them by an ulp).
+    origin_lat_lon_deg: Option<[f64; 2]>,
     n: usize,
     /// Σ (east, north) and Σ of their products about the origin, then the mean.
     sum: [f64; 2],
@@ -200,12 +203,17 @@ fn plane_point(
 
 /// A row's impact point of a body, when it came down.
 fn impact_point(record: &csv::StringRecord, c: &BodyColumns) -> Option<Geodetic> {
+    impact_lat_lon_deg(record, c).map(|[lat, lon]| Geodetic::from_degrees(lat, lon, 0.0))
+}
+
+/// A row's impact latitude and longitude of a body, deg, as written, when it came down.
+fn impact_lat_lon_deg(record: &csv::StringRecord, c: &BodyColumns) -> Option<[f64; 2]> {
     if record.get(c.status) != Some("impact") {
         return None;
     }
     let lat = record.get(c.lat)?.parse::<f64>().ok()?;
     let lon = record.get(c.lon)?.parse::<f64>().ok()?;
-    Some(Geodetic::from_degrees(lat, lon, 0.0))
+    Some([lat, lon])
 }
 
 /// The impact dispersion of every body of the finished `mc.csv` at `path` (whose header is
@@ -238,6 +246,7 @@ pub fn impact_dispersions(
                 v: ColumnPasses::new(0, Rows::Samples),
                 status_counts: BTreeMap::new(),
                 origin: None,
+                origin_lat_lon_deg: None,
                 n: 0,
                 sum: [-0.0; 2],
                 products: [-0.0; 3],
@@ -272,11 +281,17 @@ fn containment_index(p: f64, n: usize, m: usize) -> usize {
 }
 
 impl BodyPasses {
+    /// The tangent plane's origin: this row's impact point, if the body came down.
+    fn set_origin(&mut self, record: &csv::StringRecord) {
+        self.origin_lat_lon_deg = impact_lat_lon_deg(record, &self.columns);
+        self.origin = impact_point(record, &self.columns);
+    }
+
     /// Takes one record of `pass` (row 0 is the nominal).
     fn read(&mut self, shape: &PlanetShape, pass: Pass, row: usize, record: &csv::StringRecord) {
         if row == 0 {
             if pass == Pass::First {
-                self.origin = impact_point(record, &self.columns);
+                self.set_origin(record);
             }
             return;
         }
@@ -284,7 +299,7 @@ impl BodyPasses {
             let status = record.get(self.columns.status).unwrap_or_default();
             *self.status_counts.entry(status.to_string()).or_default() += 1;
             if self.origin.is_none() {
-                self.origin = impact_point(record, &self.columns);
+                self.set_origin(record);
             }
         }
         let Some(origin) = self.origin else { return };
@@ -401,9 +416,7 @@ impl BodyPasses {
         BodyDispersion {
             status_counts: self.status_counts,
             impacts: n,
-            origin_lat_lon_deg: self
-                .origin
-                .map(|o| [o.lat_rad.to_degrees(), o.lon_rad.to_degrees()]),
+            origin_lat_lon_deg: self.origin_lat_lon_deg,
             mean_lat_lon_deg,
             mean_east_north_m,
             covariance_east_north_m2: covariance,
