@@ -455,8 +455,12 @@ impl Guidance {
         // Geocentric local frame and inertial velocity, both in ECEF axes (a heading is the
         // same in ECI and ECEF: the frames differ by a rotation about z).
         let v_i = v_ecef + self.earth.omega_ecef().cross(r_ecef);
-        let up = r_ecef.normalize();
-        let east = Vector3::z().cross(&up).normalize();
+        // up = r/|r|, east = ẑ × up normalized = (−y, x, 0)/p with p the distance from the
+        // polar axis, and cos(latitude) = p/|r|: two independent roots, not three chained.
+        let p2 = r_ecef.x * r_ecef.x + r_ecef.y * r_ecef.y;
+        let (p, r) = (p2.sqrt(), (p2 + r_ecef.z * r_ecef.z).sqrt());
+        let up = r_ecef / r;
+        let east = Vector3::new(-r_ecef.y / p, r_ecef.x / p, 0.0);
         let north = up.cross(&east);
         let v_h = v_i - v_i.dot(&up) * up;
         // The velocity's heading h as the pair (cos h, sin h)·|v_h| (north if it has no
@@ -467,7 +471,7 @@ impl Guidance {
         } else {
             (1.0, 0.0)
         };
-        let cos_lat = (1.0 - up.z * up.z).sqrt();
+        let cos_lat = p / r;
         // The two headings with the target inclination, a = asin(s) and π − a: sin is `s`
         // for both, cos ±c. The nearer to h is the one whose cos(target − h) is larger,
         // c·cos h against −c·cos h: a where the velocity heads north of east–west.
