@@ -42,6 +42,14 @@ impl FallStatus {
             Self::Diverged(_) => "diverged",
         }
     }
+
+    /// Why the fall could not go on, for a diverged one (the flight's error text).
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Self::Diverged(reason) => Some(reason),
+            Self::Impact | Self::StaysUp => None,
+        }
+    }
 }
 
 /// One body's fall: where it separated, and where and when it came down.
@@ -250,4 +258,17 @@ pub fn falls(mission: &Mission, flight: &Flight, rows: FallRows) -> Vec<Fall> {
         .iter()
         .map(|b| fall(mission, b, rows))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_diverged_fall_gives_a_reason() {
+        let why = "the integrator gave up at 12 s";
+        assert_eq!(FallStatus::Diverged(why.into()).reason(), Some(why));
+        assert_eq!(FallStatus::Impact.reason(), None);
+        assert_eq!(FallStatus::StaysUp.reason(), None);
+    }
 }

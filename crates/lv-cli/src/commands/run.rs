@@ -286,6 +286,15 @@ fn print_summary(
                 fall.end_v_rel_mps
             )?;
         }
+        for fall in falls {
+            if let Some(reason) = fall.status.reason() {
+                writeln!(
+                    out,
+                    "\nwarning: the fall of {} stopped at {:.2} s: {reason}",
+                    fall.body, fall.end_t_s
+                )?;
+            }
+        }
     }
     if f.aero_outside_table_count > 0 {
         writeln!(
