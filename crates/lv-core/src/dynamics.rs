@@ -392,11 +392,7 @@ fn core_stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
             let since = t_s.min(ctx.shutdown_s[k]) - ctx.ignition_s[k];
             let remaining = stage_propellant_kg(stage, since, ctx.restart.as_ref());
             match ctx.dof {
-                Dof::Six => stage.mass_properties_with(
-                    &ctx.fixed_mass,
-                    &ctx.fixed_and_active_inert,
-                    remaining,
-                ),
+                Dof::Six => stage.mass_properties_with(&ctx.fixed_and_active_inert, remaining),
                 Dof::Three => MassProperties {
                     mass_kg: ctx.fixed_mass.mass_kg + stage.inert_mass_kg() + remaining,
                     ..ctx.fixed_mass

@@ -284,7 +284,9 @@ impl BodyPasses {
     /// The tangent plane's origin: this row's impact point, if the body came down.
     fn set_origin(&mut self, record: &csv::StringRecord) {
         self.origin_lat_lon_deg = impact_lat_lon_deg(record, &self.columns);
-        self.origin = impact_point(record, &self.columns);
+        self.origin = self
+            .origin_lat_lon_deg
+            .map(|[lat, lon]| Geodetic::from_degrees(lat, lon, 0.0));
     }
 
     /// Takes one record of `pass` (row 0 is the nominal).

@@ -95,12 +95,12 @@ impl Stage {
     }
 
     /// The stage's mass properties with `propellant_remaining_kg` on board combined with
-    /// `rest` (everything else attached). `rest_and_inert` is `rest` already combined with
-    /// [`Stage::inert_properties`] where there are any (the 6DOF stack at every derivative:
-    /// the constant parts are combined once per phase, the propellant added to them here).
+    /// `rest_and_inert`: everything else attached, already combined with the stage's
+    /// [`Stage::inert_properties`] where it has them (the 6DOF stack at every derivative:
+    /// the constant parts are combined once per phase, the propellant added to them here;
+    /// a table or rigid stage, which has no separate inert part, is added whole).
     pub fn mass_properties_with(
         &self,
-        rest: &MassProperties,
         rest_and_inert: &MassProperties,
         propellant_remaining_kg: f64,
     ) -> MassProperties {
@@ -111,7 +111,9 @@ impl Stage {
             StageMassModel::Tank { tank, .. } => {
                 rest_and_inert.with(&tank.properties(propellant_remaining_kg))
             }
-            _ => rest.with(&self.mass_properties(propellant_remaining_kg)),
+            StageMassModel::Table(_) | StageMassModel::Rigid(_) => {
+                rest_and_inert.with(&self.mass_properties(propellant_remaining_kg))
+            }
         }
     }
 
