@@ -91,7 +91,7 @@ fn coast_apogee_alt_m(f: &Flight) -> f64 {
 #[test]
 fn val_apogee_ignition_keeps_its_offset_and_the_insertion_tracks_the_coast_apogee() {
     let p = Parameter::Named(NamedParam::StageIsp(lv_core::vehicle::StageNumber::FIRST));
-    let offset = -116.47632615220003;
+    let offset = -116.54073146244755;
     let mu = lv_core::frames::wgs84::GM_M3_S2;
     for apogee_rule in [false, true] {
         let nominal = flight(&document(apogee_rule), Dof::Three);
@@ -164,7 +164,7 @@ fn ignition_rules_are_validated_with_their_key_paths() {
             Some("flight.ignition[0].trigger"),
         ),
         (
-            "apogee_offset_s = -116.47632615220003",
+            "apogee_offset_s = -116.54073146244755",
             "apogee_offset_s = -1000.0",
             None,
         ),

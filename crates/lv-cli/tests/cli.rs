@@ -369,7 +369,7 @@ fn run_set_changes_the_mission_and_rejects_nonsense() {
         String::from_utf8_lossy(&out.stderr)
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("stage 4: apogee -116.476 s"), "{stdout}");
+    assert!(stdout.contains("stage 4: apogee -116.541 s"), "{stdout}");
     for bad in [
         "nope=1",
         "glow",

@@ -33,10 +33,13 @@ fn a_vehicle_with_more_stages_than_before_flies_without_a_panic() {
     let ignitions = doc["flight"]["ignition"].as_array().unwrap().clone();
     let mut stage_list = stages.clone();
     let mut ignition_list = ignitions.clone();
-    // Small stages (a tenth of the Orion 38), so that the flight reaches the twelfth.
+    // Small stages (a tenth of the Orion 38) with short burns, so that the flight reaches
+    // the twelfth well before it falls back.
     let mut small = stages[3].clone();
     small["gross_mass_kg"] = toml::Value::Float(87.23);
-    small["motor"].as_table_mut().unwrap()["propellant_mass_kg"] = toml::Value::Float(77.02);
+    let motor = small["motor"].as_table_mut().unwrap();
+    motor.insert("propellant_mass_kg".into(), toml::Value::Float(77.02));
+    motor.insert("burn_time_s".into(), toml::Value::Float(20.0));
     for k in stages.len() + 1..=12 {
         stage_list.push(small.clone());
         let mut ig = toml::Table::new();

@@ -6,6 +6,7 @@
 
 use crate::frames::{Matrix3, Quaternion, Vector3};
 use crate::model::AutopilotSettings;
+use crate::saturation::{ActuatorModes, Limited};
 use crate::vehicle::ControlLimits;
 
 /// What the autopilot asks of the effectors.
@@ -19,6 +20,12 @@ pub struct EffectorCommand {
     /// Commanded fin deflections (pitch, yaw, roll), rad, within the fins' limit; zero
     /// without fins or without their authority.
     pub fin_rad: [f64; 3],
+    /// The nozzle deflections the moment asks for before their limit, rad, with it
+    /// ([`Limited::NONE`] without thrust or TVC).
+    pub tvc_demand: [Limited; 2],
+    /// The fin deflections the moment asks for before their limit, rad, with it
+    /// ([`Limited::NONE`] for a channel without authority).
+    pub fin_demand: [Limited; 3],
 }
 
 /// What the fins can do at the moment: the moment about the centre of mass per radian of
@@ -49,11 +56,13 @@ pub fn attitude_error_body(q_cmd_from_ecef: &Quaternion, q_body_from_ecef: &Quat
 
 /// Effector commands for attitude error `error_rad` and rate error `rate_rad_s` (the body
 /// rate relative to the Earth less the command's where its law gives a rate; both body axes), with inertia `inertia_kg_m2` about the cg, thrust
-/// `thrust_n` acting `lever_m` aft of the cg, and the fins' authority `fins` if any.
+/// `thrust_n` acting `lever_m` aft of the cg, and the fins' authority `fins` if any; each
+/// deflection limit flown in its mode of `modes` (see [`crate::saturation`]).
 #[allow(clippy::too_many_arguments)]
 pub fn effector_command(
     gains: &AutopilotSettings,
     limits: &ControlLimits,
+    modes: &ActuatorModes,
     fins: Option<&FinAuthority>,
     error_rad: &Vector3,
     rate_rad_s: &Vector3,
@@ -65,44 +74,66 @@ pub fn effector_command(
     let accel = wn * wn * error_rad - 2.0 * gains.damping_ratio * wn * rate_rad_s;
     let moment = inertia_kg_m2 * accel;
     // The fins first; the rest of the moment to the nozzle and the RCS.
-    let (fin_rad, moment) = match fins {
-        None => ([0.0; 3], moment),
+    let (fin_rad, fin_demand, moment) = match fins {
+        None => ([0.0; 3], [Limited::NONE; 3], moment),
         Some(a) => {
-            let deflect = |m: f64, per_rad: f64| {
-                if per_rad != 0.0 {
-                    (m / per_rad).clamp(-a.max_rad, a.max_rad)
+            let deflect = |m: f64, per_rad: f64, k: usize| {
+                if per_rad != 0.0 && a.max_rad > 0.0 {
+                    let wanted = m / per_rad;
+                    let d = modes.fin_deflection[k].apply(wanted, a.max_rad);
+                    (
+                        d,
+                        Limited {
+                            value: wanted,
+                            max: a.max_rad,
+                        },
+                    )
                 } else {
-                    0.0
+                    (0.0, Limited::NONE)
                 }
             };
             let k = &a.moment_per_rad;
-            let d = [
-                deflect(moment.y, k.y),
-                deflect(moment.z, k.z),
-                deflect(moment.x, k.x),
-            ];
-            (d, moment - Vector3::new(k.x * d[2], k.y * d[0], k.z * d[1]))
+            let (pitch, yaw, roll) = (
+                deflect(moment.y, k.y, 0),
+                deflect(moment.z, k.z, 1),
+                deflect(moment.x, k.x, 2),
+            );
+            let d = [pitch.0, yaw.0, roll.0];
+            (
+                d,
+                [pitch.1, yaw.1, roll.1],
+                moment - Vector3::new(k.x * d[2], k.y * d[0], k.z * d[1]),
+            )
         }
     };
     let authority = thrust_n * lever_m;
     let clamp_rcs = |m: f64| m.clamp(-limits.rcs_torque_max_nm, limits.rcs_torque_max_nm);
     if authority > 0.0 {
-        let deflect = |m: f64| {
-            (m / authority)
-                .clamp(-1.0, 1.0)
-                .asin()
-                .clamp(-limits.tvc_max_rad, limits.tvc_max_rad)
+        let max = limits.tvc_max_rad;
+        let deflect = |m: f64, k: usize| {
+            if max > 0.0 {
+                let wanted = (m / authority).clamp(-1.0, 1.0).asin();
+                let d = modes.tvc_deflection[k].apply(wanted, max);
+                (d, Limited { value: wanted, max })
+            } else {
+                (0.0, Limited::NONE)
+            }
         };
+        let (pitch, yaw) = (deflect(moment.y, 0), deflect(moment.z, 1));
         EffectorCommand {
-            tvc_rad: [deflect(moment.y), deflect(moment.z)],
+            tvc_rad: [pitch.0, yaw.0],
             rcs_torque_nm: Vector3::new(clamp_rcs(moment.x), 0.0, 0.0),
             fin_rad,
+            tvc_demand: [pitch.1, yaw.1],
+            fin_demand,
         }
     } else {
         EffectorCommand {
             tvc_rad: [0.0, 0.0],
             rcs_torque_nm: moment.map(clamp_rcs),
             fin_rad,
+            tvc_demand: [Limited::NONE; 2],
+            fin_demand,
         }
     }
 }
@@ -176,6 +207,7 @@ mod tests {
         let c = effector_command(
             &gains,
             &limits,
+            &ActuatorModes::CLAMPED,
             None,
             &e,
             &Vector3::zeros(),
@@ -188,6 +220,7 @@ mod tests {
         let c = effector_command(
             &gains,
             &limits,
+            &ActuatorModes::CLAMPED,
             None,
             &e,
             &Vector3::zeros(),
@@ -221,6 +254,7 @@ mod tests {
         let c = effector_command(
             &gains,
             &limits,
+            &ActuatorModes::CLAMPED,
             Some(&fins),
             &error,
             &Vector3::zeros(),
@@ -247,6 +281,7 @@ mod tests {
         let c = effector_command(
             &gains,
             &limits,
+            &ActuatorModes::CLAMPED,
             Some(&fins_weak),
             &error,
             &Vector3::zeros(),

@@ -17,11 +17,14 @@ use crate::frames::{
 use crate::guidance::{Guidance, GuidanceMode};
 use crate::integrate::OdeSystem;
 use crate::model::Mission;
+use crate::saturation::{ActuatorDemand, ActuatorModes, Limited};
 use crate::vehicle::{Aerodynamics, MassProperties, RestartBurn};
 use nalgebra::SVector;
 
 /// Length of the state vector.
 pub const STATE_LEN: usize = 18;
+/// Where the nozzle deflections (pitch, yaw) sit in the state vector.
+pub const TVC_STATES: std::ops::Range<usize> = 13..15;
 /// Where the fin deflections (pitch, yaw, roll) sit in the state vector.
 pub const FIN_STATES: std::ops::Range<usize> = 15..18;
 /// The state as the integrator sees it.
@@ -95,8 +98,7 @@ impl RigidBodyState {
         x[8] = q.j;
         x[9] = q.k;
         x.fixed_rows_mut::<3>(10).copy_from(&self.w_body_rad_s);
-        x[13] = self.tvc_rad[0];
-        x[14] = self.tvc_rad[1];
+        x.as_mut_slice()[TVC_STATES].copy_from_slice(&self.tvc_rad);
         x.as_mut_slice()[FIN_STATES].copy_from_slice(&self.fin_rad);
         x
     }
@@ -110,7 +112,7 @@ impl RigidBodyState {
                 x[6], x[7], x[8], x[9],
             )),
             w_body_rad_s: x.fixed_rows::<3>(10).into_owned(),
-            tvc_rad: [x[13], x[14]],
+            tvc_rad: [x[TVC_STATES.start], x[TVC_STATES.start + 1]],
             fin_rad: [
                 x[FIN_STATES.start],
                 x[FIN_STATES.start + 1],
@@ -162,6 +164,10 @@ pub struct PhaseContext<'a> {
     /// The active stage's burn when it is a restart (its ignition is `ignition_s`, its
     /// cutoff on a condition `shutdown_s`); `None` in a first burn.
     pub restart: Option<RestartBurn>,
+    /// How the actuators' deflection and slew-rate limits are flown:
+    /// [`ActuatorModes::CLAMPED`] unless the caller locates their switches (as a flight
+    /// does).
+    pub actuators: ActuatorModes,
 }
 
 /// A booster group's state in a phase.
@@ -224,6 +230,7 @@ impl<'a> PhaseContext<'a> {
             shutdown_s,
             boosters,
             restart: None,
+            actuators: ActuatorModes::CLAMPED,
         }
     }
 }
@@ -307,6 +314,9 @@ pub struct Diagnostics {
     pub aero_outside_table: bool,
     /// Weight g0-scaled check on the pad: thrust minus weight, N.
     pub thrust_minus_weight_n: f64,
+    /// The actuator deflections and rates the autopilot demands, before their limits
+    /// (6DOF).
+    pub actuator_demand: ActuatorDemand,
 }
 
 /// The ignition times known before flight, one per stage: each clock ignition's time, s,
@@ -640,7 +650,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
     let m_thrust_body = lever_body.cross(&f_thrust_body);
 
     let specific_force_body = (f_aero_body + f_thrust_body) / mass.mass_kg;
-    let diagnostics = Diagnostics {
+    let mut diagnostics = Diagnostics {
         alt_geodetic_m,
         dcm_ned_from_ecef: c_ned_ecef,
         wind_ned_mps,
@@ -657,6 +667,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
         fin_rad,
         aero_outside_table: outside_table && qbar_pa > 1.0,
         thrust_minus_weight_n: thrust_n - weight_n,
+        actuator_demand: ActuatorDemand::NONE,
     };
     let mut dx = StateVector::zeros();
     if ctx.on_pad {
@@ -683,6 +694,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
         let cmd = effector_command(
             &m.autopilot,
             &limits,
+            &ctx.actuators,
             authority.as_ref(),
             &attitude_error_body(&command.quat(), &s.q_body_from_ecef),
             &w_error,
@@ -744,20 +756,33 @@ fn evaluate<const DIAGNOSTICS: bool>(
         dx[8] = q_dot.j;
         dx[9] = q_dot.k;
         dx.fixed_rows_mut::<3>(10).copy_from(&w_dot);
-        if thrust_n > 0.0 {
-            let tau = m.autopilot.actuator_time_constant_s;
+        // The actuators move towards their command through a first-order lag, at most at
+        // their slew rate (each limit in the mode the context holds). A channel that
+        // cannot move (a zero rate limit: no TVC) holds its deflection.
+        let tau = m.autopilot.actuator_time_constant_s;
+        let demand = &mut diagnostics.actuator_demand;
+        if thrust_n > 0.0 && limits.tvc_rate_max_rad_s > 0.0 {
+            let max = limits.tvc_rate_max_rad_s;
+            demand.tvc_deflection = cmd.tvc_demand;
             for k in 0..2 {
                 let rate = (cmd.tvc_rad[k] - s.tvc_rad[k]) / tau;
-                dx[13 + k] = rate.clamp(-limits.tvc_rate_max_rad_s, limits.tvc_rate_max_rad_s);
+                demand.tvc_rate[k] = Limited { value: rate, max };
+                dx[TVC_STATES.start + k] = ctx.actuators.tvc_rate[k].apply(rate, max);
             }
         }
-        // The fins move towards their command (zero where they have no authority) while
-        // their stage is the bottom one, through the same first-order actuator.
-        if let Some(f) = &m.vehicle.stages[ctx.bottom_stage].fins {
-            let tau = m.autopilot.actuator_time_constant_s;
+        // The fins (commanded zero where they have no authority) while their stage is the
+        // bottom one.
+        if let Some(f) = m.vehicle.stages[ctx.bottom_stage]
+            .fins
+            .as_ref()
+            .filter(|f| f.rate_max_rad_s > 0.0)
+        {
+            let max = f.rate_max_rad_s;
+            demand.fin_deflection = cmd.fin_demand;
             for k in 0..3 {
                 let rate = (cmd.fin_rad[k] - s.fin_rad[k]) / tau;
-                dx[FIN_STATES.start + k] = rate.clamp(-f.rate_max_rad_s, f.rate_max_rad_s);
+                demand.fin_rate[k] = Limited { value: rate, max };
+                dx[FIN_STATES.start + k] = ctx.actuators.fin_rate[k].apply(rate, max);
             }
         }
     }

@@ -10,6 +10,7 @@
 
 use crate::dynamics::{
     absolute_tolerance, Diagnostics, Dof, PhaseContext, RigidBodyState, StateVector, STATE_LEN,
+    TVC_STATES,
 };
 use crate::error::FlightError;
 use crate::frames::{
@@ -26,6 +27,7 @@ use crate::model::{
     StageEvent, SteeringLaw,
 };
 use crate::orbit::OrbitalElements;
+use crate::saturation::ActuatorModes;
 use crate::vehicle::{CutoffCondition, StageNumber, G0_M_S2};
 
 /// How the flight ended.
@@ -457,6 +459,9 @@ enum Condition {
     SteeringQbar(usize, f64),
     /// Closed-loop guidance cuts stage k off as the energy v²/2 + V reaches its value, J/kg.
     GuidedCutoff(usize, f64),
+    /// An actuator's deflection or slew rate reaches or leaves its limit (6DOF): no event
+    /// of the flight's, only the end of a step, so that the next one flies the new mode.
+    ActuatorLimit,
 }
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
@@ -548,6 +553,8 @@ struct Simulation<'m> {
     guidance_report: Option<crate::closed_loop::GuidanceReport>,
     /// The navigation error now (none: perfect navigation).
     navigation: Option<crate::navigation::NavigationError>,
+    /// The modes the actuators' limits are held in for the current step.
+    actuators: ActuatorModes,
 }
 
 /// A closed-loop guidance phase under way.
@@ -605,6 +612,10 @@ impl<'m> Simulation<'m> {
         let guidance = Guidance::new(mission);
         let state = initial_state(mission);
         let f = &mission.flight;
+        let rtol = match options.dof {
+            Dof::Three => mission.integrator.relative_tolerance,
+            Dof::Six => mission.integrator.relative_tolerance_6dof,
+        };
         // Equal times are handled in this order (the sort below is stable): staging, then
         // the fairing, then guidance changes.
         let ignition_s = crate::dynamics::clock_ignition_s(mission);
@@ -685,8 +696,8 @@ impl<'m> Simulation<'m> {
             adaptive_h: mission.integrator.step_s,
             stepping_adaptively: false,
             adaptive_options: StepOptions {
-                relative_tolerance: mission.integrator.relative_tolerance,
-                absolute_tolerance: absolute_tolerance(mission.integrator.relative_tolerance),
+                relative_tolerance: rtol,
+                absolute_tolerance: absolute_tolerance(rtol),
                 min_step_s: ADAPTIVE_MIN_STEP_S,
                 max_step_s: ADAPTIVE_MAX_STEP_S,
                 max_attempts: ADAPTIVE_MAX_ATTEMPTS,
@@ -711,6 +722,7 @@ impl<'m> Simulation<'m> {
             closed_loop: None,
             guidance_report: None,
             navigation: None,
+            actuators: ActuatorModes::FREE,
         };
         // The navigation frame is aligned where and when the flight starts.
         if !mission.navigation.is_perfect() {
@@ -756,6 +768,7 @@ impl<'m> Simulation<'m> {
             shutdown_s: &self.shutdown_s,
             boosters: &self.boosters,
             restart: self.restart_burn,
+            actuators: self.actuators,
         }
     }
 
@@ -779,9 +792,9 @@ impl<'m> Simulation<'m> {
     }
 
     /// The condition events watched in the current configuration.
-    fn conditions(&self) -> [Option<Condition>; 9] {
+    fn conditions(&self) -> [Option<Condition>; 10] {
         if self.on_pad {
-            let mut only = [None; 9];
+            let mut only = [None; 10];
             only[0] = Some(Condition::Liftoff);
             return only;
         }
@@ -830,6 +843,7 @@ impl<'m> Simulation<'m> {
             self.next_steering_condition(false),
             self.next_steering_condition(true),
             self.guided_cutoff(),
+            (self.options.dof == Dof::Six).then_some(Condition::ActuatorLimit),
         ]
     }
 
@@ -976,6 +990,7 @@ impl<'m> Simulation<'m> {
                 .map_or(-1.0, |(since, _)| since - offset_s),
             Condition::Cutoff(_, c) => self.cutoff_value(c, x),
             Condition::GuidedCutoff(_, e) => self.navigated_energy_j_kg(x, d.alt_geodetic_m) - e,
+            Condition::ActuatorLimit => self.actuators.switch_value(&d.actuator_demand),
         }
     }
 
@@ -1074,6 +1089,14 @@ impl<'m> Simulation<'m> {
                 break;
             }
             steps += 1;
+            // The actuators' limit modes for the step, from the demand where it starts: a
+            // change (a switch located at the last step's end, or a jump in the demand at
+            // an event) means deriving the start again under the new modes.
+            let modes = self.actuators.next(&current.aux.actuator_demand);
+            if modes != self.actuators {
+                self.actuators = modes;
+                current = Point::at(&self.context(), self.t_s, self.x)?;
+            }
             let ctx = self.context();
             let d = &current.aux;
             let coasting = d.thrust_n <= 0.0 && d.alt_geodetic_m > 120_000.0;
@@ -1321,6 +1344,8 @@ impl<'m> Simulation<'m> {
                 self.condition_phase_fired[i] = true;
                 self.apply_scheduled(Scheduled::Steering(i));
             }
+            // The next step's start chooses the new modes.
+            Condition::ActuatorLimit => {}
         }
     }
 
@@ -1490,6 +1515,7 @@ impl<'m> Simulation<'m> {
         self.shutdown_s[k] = f64::INFINITY;
         self.restart_burn = Some(r);
         self.active_burning = true;
+        self.centre_nozzle();
         let end = self.t_s + r.duration_s;
         let at = self.schedule.partition_point(|e| e.0 < end);
         self.schedule.insert(at, (end, Scheduled::Burnout(k)));
@@ -1514,6 +1540,7 @@ impl<'m> Simulation<'m> {
         self.bottom = k;
         self.active = Some(k);
         self.active_burning = true;
+        self.centre_nozzle();
         self.schedule
             .retain(|e| !matches!(e.1, Scheduled::Burnout(j) if j < k));
         if let Some(burn) = self.mission.vehicle.stages[k]
@@ -1542,6 +1569,13 @@ impl<'m> Simulation<'m> {
         if met {
             self.cut_off(k);
         }
+    }
+
+    /// A burn starts with its nozzle centred: the actuators hold it at null while it does
+    /// not burn. (The deflection a burn ends with is the autopilot's reach for authority
+    /// as the thrust tails off to nothing, no position to light the next engine at.)
+    fn centre_nozzle(&mut self) {
+        self.x.as_mut_slice()[TVC_STATES].fill(0.0);
     }
 
     /// Stage k separates now (its scheduled separation after burnout), with what steering

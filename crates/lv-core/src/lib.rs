@@ -28,6 +28,7 @@ pub mod model;
 pub mod navigation;
 pub mod orbit;
 pub mod params;
+pub mod saturation;
 pub mod vehicle;
 
 pub use error::{EnvironmentError, FlightError, MissionError, ModelError};

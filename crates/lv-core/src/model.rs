@@ -434,8 +434,10 @@ pub struct IntegratorSettings {
     /// Step (RK4) or initial step (adaptive) of 6DOF flight under power or in the
     /// atmosphere, s.
     pub step_s: f64,
-    /// Adaptive relative tolerance.
+    /// Adaptive relative tolerance of the 3DOF model.
     pub relative_tolerance: f64,
+    /// Adaptive relative tolerance of 6DOF flight.
+    pub relative_tolerance_6dof: f64,
     /// Longest flight, s.
     pub max_time_s: f64,
     /// Step in unpowered flight above the sensible atmosphere, s.

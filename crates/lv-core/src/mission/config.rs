@@ -1025,9 +1025,14 @@ pub struct IntegratorConfig {
     /// Fixed step (RK4) or initial step (adaptive), s.
     #[serde(default = "default_step_s")]
     pub step_s: f64,
-    /// Relative tolerance of the adaptive method.
+    /// Relative tolerance of the adaptive method (in 6DOF too unless
+    /// `relative_tolerance_6dof` is given).
     #[serde(default = "default_rtol")]
     pub relative_tolerance: f64,
+    /// Relative tolerance of the adaptive method in 6DOF flight; `relative_tolerance` if
+    /// not given.
+    #[serde(default)]
+    pub relative_tolerance_6dof: Option<f64>,
     /// Longest flight simulated, s.
     #[serde(default = "default_max_time_s")]
     pub max_time_s: f64,
@@ -1111,6 +1116,7 @@ impl Default for IntegratorConfig {
             method_3dof: None,
             step_s: default_step_s(),
             relative_tolerance: default_rtol(),
+            relative_tolerance_6dof: None,
             max_time_s: default_max_time_s(),
             coast_step_s: default_coast_step_s(),
             step_3dof_s: default_step_3dof_s(),

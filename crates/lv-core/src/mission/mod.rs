@@ -609,7 +609,7 @@ mod tests {
         assert_eq!(
             goals,
             [
-                "ecc = 0 ± 0.0001",
+                "ecc = 0 ± 0.00001",
                 "gamma_inertial_deg = 0 ± 0.001",
                 "inclination_deg = 98.3 ± 0.001",
                 "radial_alt_m = 741300 ± 10",
@@ -628,7 +628,7 @@ mod tests {
                 "unknown quantity \"altitude\"",
             ),
             (
-                "ecc = { tolerance = 0.0001 }",
+                "ecc = { tolerance = 0.00001 }",
                 "ecc = { tolerance = 0.0 }",
                 "targeting.goals.ecc",
                 "tolerance > 0",

@@ -267,6 +267,10 @@ fn build_integrator(
             1e-14,
             1e-2,
         )?,
+        relative_tolerance_6dof: match i.relative_tolerance_6dof {
+            Some(rtol) => ck.range("integrator.relative_tolerance_6dof", rtol, 1e-14, 1e-2)?,
+            None => i.relative_tolerance,
+        },
         max_time_s,
         coast_step_s: ck.range("integrator.coast_step_s", i.coast_step_s, 1e-6, 60.0)?,
         step_3dof_s: ck.range("integrator.step_3dof_s", i.step_3dof_s, 1e-6, 60.0)?,
