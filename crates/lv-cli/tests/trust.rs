@@ -320,3 +320,42 @@ fn the_summary_says_which_altitude_it_holds_and_the_nominal_meets_the_orbit_alti
     let header = std::fs::read_to_string(cwd.join("o/trajectory.csv")).unwrap();
     assert!(header.lines().next().unwrap().contains(",alt_geodetic_m,"));
 }
+
+#[test]
+fn the_summary_s_time_outside_the_aero_tables_does_not_depend_on_the_steps() {
+    // The nominal's 6DOF flight under its adaptive steps and under RK4 at 0.0625 s: about
+    // three times as many steps end outside the tables in the second, over the same time.
+    let cwd = temp_dir("aero-outside");
+    let summary = |out: &str, extra: &[&str]| {
+        let mut args = vec!["run", "--out", out];
+        args.extend_from_slice(extra);
+        let (code, err) = code_and_stderr(&cwd, &args);
+        assert_eq!(code, Some(0), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        let text = std::fs::read_to_string(cwd.join(out).join("summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let adaptive = summary("adaptive", &[]);
+    let rk4 = summary("rk4", &["--set", "integrator.method=rk4"]);
+    let (n_a, n_r) = (
+        adaptive["aero_outside_table_count"].as_u64().unwrap(),
+        rk4["aero_outside_table_count"].as_u64().unwrap(),
+    );
+    let (s_a, s_r) = (
+        adaptive["aero_outside_table_s"].as_f64().unwrap(),
+        rk4["aero_outside_table_s"].as_f64().unwrap(),
+    );
+    assert!(n_r > 2 * n_a, "{n_r} RK4 steps against {n_a} adaptive ones");
+    assert!(
+        s_a > 1.0 && (s_a - s_r).abs() < 1.0,
+        "{s_a} s against {s_r} s"
+    );
+    // The extremes carry the times of the points they were found at.
+    let t = |s: &serde_json::Value| s["max_qbar_t_s"].as_f64().unwrap();
+    assert!(
+        (t(&adaptive) - t(&rk4)).abs() < 0.5,
+        "{} {}",
+        t(&adaptive),
+        t(&rk4)
+    );
+}

@@ -357,8 +357,11 @@ pub struct Flight {
     pub max_axial_accel_g: (f64, f64),
     /// Largest q̄·α_t (dynamic pressure times total angle of attack), Pa·rad, and when, s.
     pub max_qalpha_pa_rad: (f64, f64),
-    /// Derivative evaluations where Mach, α or β lay outside the aero table.
+    /// Steps that ended with Mach, α or β outside the aero table.
     pub aero_outside_table_count: usize,
+    /// The flight time those steps cover, s (step lengths differ, so this is the measure to
+    /// compare between integrations).
+    pub aero_outside_table_s: f64,
     /// Adaptive steps taken at the shortest step with the error still above
     /// `integrator.relative_tolerance` (across a discontinuity no event lands on).
     pub steps_above_tolerance: usize,
@@ -519,6 +522,8 @@ struct Simulation<'m> {
     max_qalpha: (f64, f64),
     past_max_q: bool,
     aero_outside: usize,
+    /// The length of the steps that ended outside the aerodynamic tables, s.
+    aero_outside_s: f64,
     /// See [`Flight::steps_above_tolerance`].
     steps_above_tolerance: usize,
     /// Next trial step of the adaptive method, s.
@@ -692,6 +697,7 @@ impl<'m> Simulation<'m> {
             max_qalpha: (0.0, 0.0),
             past_max_q: false,
             aero_outside: 0,
+            aero_outside_s: 0.0,
             steps_above_tolerance: 0,
             adaptive_h: mission.integrator.step_s,
             stepping_adaptively: false,
@@ -1235,7 +1241,7 @@ impl<'m> Simulation<'m> {
                 None => Vec::new(),
             };
             for p in inside.drain(..) {
-                self.track_extremes(&p.aux, false);
+                self.track_extremes(p.t_s, &p.aux, None);
                 self.rows.push(self.row_at(p.t_s, &p.y, p.aux));
             }
             self.adaptive_h = next_adaptive_h;
@@ -1245,7 +1251,7 @@ impl<'m> Simulation<'m> {
             end.t_s = self.t_s;
             self.x = end.y;
             self.advance_navigation(&current, &end);
-            self.track_extremes(&end.aux, true);
+            self.track_extremes(self.t_s, &end.aux, Some(self.t_s - current.t_s));
             let output_due = self.t_s == next_output;
             if output_due {
                 outputs_done += 1;
@@ -1273,7 +1279,7 @@ impl<'m> Simulation<'m> {
                 // Events change the configuration (mass, thrust, law): derive again.
                 self.refresh_fixed_mass();
                 current = Point::at(&self.context(), self.t_s, self.x)?;
-                self.track_extremes(&current.aux, false);
+                self.track_extremes(self.t_s, &current.aux, None);
                 // An event time gets the row just after its events, preceded by the
                 // arriving row where the two differ (a step in mass or thrust).
                 if self.events.len() > events_before || output_due {
@@ -1295,27 +1301,29 @@ impl<'m> Simulation<'m> {
         Ok(())
     }
 
-    /// Keeps the largest dynamic pressure and axial acceleration; `step_end` counts the
-    /// aerodynamic-table misses (once per step, not again for the state after an event).
-    fn track_extremes(&mut self, d: &Diagnostics, step_end: bool) {
+    /// Keeps the largest dynamic pressure and axial acceleration, at `t_s`; at a step's end
+    /// (`step_s`, its length) counts the aerodynamic-table misses and the flight time they
+    /// stand for (once per step, not again for the state after an event).
+    fn track_extremes(&mut self, t_s: f64, d: &Diagnostics, step_s: Option<f64>) {
         if d.qbar_pa > self.max_qbar.0 {
-            self.max_qbar = (d.qbar_pa, self.t_s);
+            self.max_qbar = (d.qbar_pa, t_s);
         } else if d.qbar_pa < 0.9 * self.max_qbar.0 {
             self.past_max_q = true;
         }
         let axial = d.specific_force_body.x / G0_M_S2;
         if axial > self.max_axial.0 {
-            self.max_axial = (axial, self.t_s);
+            self.max_axial = (axial, t_s);
         }
         // α_t ≤ π: a step whose q̄·π cannot beat the largest so far needs no angle.
         if d.qbar_pa * std::f64::consts::PI > self.max_qalpha.0 {
             let qalpha = d.qbar_pa * total_angle_of_attack_rad(d.alpha_rad, d.beta_rad);
             if qalpha > self.max_qalpha.0 {
-                self.max_qalpha = (qalpha, self.t_s);
+                self.max_qalpha = (qalpha, t_s);
             }
         }
-        if step_end && d.aero_outside_table {
+        if let Some(h) = step_s.filter(|_| d.aero_outside_table) {
             self.aero_outside += 1;
+            self.aero_outside_s += h;
         }
     }
 
@@ -2221,6 +2229,7 @@ impl<'m> Simulation<'m> {
             max_axial_accel_g: self.max_axial,
             max_qalpha_pa_rad: self.max_qalpha,
             aero_outside_table_count: self.aero_outside,
+            aero_outside_table_s: self.aero_outside_s,
             steps_above_tolerance: self.steps_above_tolerance,
             has_fins: self.mission.vehicle.has_fins(),
             dropped: self.dropped,

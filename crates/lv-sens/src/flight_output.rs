@@ -384,8 +384,11 @@ pub struct FlightSummary {
     /// When, s.
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub max_qalpha_t_s: f64,
-    /// Derivative evaluations where Mach, α or β lay outside the aero table.
+    /// Steps that ended with Mach, α or β outside the aero table.
     pub aero_outside_table_count: usize,
+    /// The flight time those steps cover, s.
+    #[serde(default)]
+    pub aero_outside_table_s: f64,
     /// The insertion, when the last stage burnt out.
     pub insertion: Option<InsertionRecord>,
     /// The orbit against the target, when the mission has one and the flight inserted.
@@ -582,6 +585,7 @@ impl FlightSummary {
             max_qalpha_pa_deg: flight.max_qalpha_pa_rad.0.to_degrees(),
             max_qalpha_t_s: flight.max_qalpha_pa_rad.1,
             aero_outside_table_count: flight.aero_outside_table_count,
+            aero_outside_table_s: flight.aero_outside_table_s,
             insertion: InsertionRecord::from_flight(flight),
             target,
             impacts: falls.iter().map(FallRecord::of).collect(),

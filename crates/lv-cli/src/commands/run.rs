@@ -299,8 +299,9 @@ fn print_summary(
     if f.aero_outside_table_count > 0 {
         writeln!(
             out,
-            "\nwarning: {} derivative evaluations fell outside the aerodynamic tables (coefficients held at the edge)",
-            f.aero_outside_table_count
+            "\nwarning: Mach, angle of attack or sideslip left the aerodynamic tables for about \
+             {:.1} s of flight ({} steps ended outside; coefficients held at the edge)",
+            f.aero_outside_table_s, f.aero_outside_table_count
         )?;
     }
     if f.steps_above_tolerance > 0 {
