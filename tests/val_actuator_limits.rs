@@ -8,19 +8,12 @@
 //!   0.005 s. (With the limits clamped inside the derivative, RK4 at 0.04 s was 48 m and
 //!   0.11 m/s off, and the error jumped about with the step.)
 
+mod common;
+
+use common::nominal_with;
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions, Insertion};
-use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
-
-/// The nominal with its `[integrator]` and `[output]` lines replaced.
-fn nominal_with(replacements: &[(&str, &str)]) -> Mission {
-    let mut text = DEFAULT_MISSION_TOML.to_string();
-    for (from, to) in replacements {
-        assert!(text.contains(from), "{from}");
-        text = text.replacen(from, to, 1);
-    }
-    Mission::from_toml_str(&text, "variant.toml", FileSource::Embedded).unwrap()
-}
+use lv_core::mission::Mission;
 
 const METHOD_LINE: &str = "method = \"adaptive\"  # 6DOF";
 const STEP_LINE: &str = "step_s = 0.0625 ";

@@ -7,7 +7,9 @@ use lv_core::dynamics::Dof;
 use lv_core::environment::{dynamic_pressure_pa, mach_number};
 use lv_core::flight::{fly, Flight, FlightOptions};
 use lv_core::frames::ecef_to_geodetic;
-use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
+use lv_core::mission::Mission;
+
+mod common;
 
 fn nominal_3dof() -> (Mission, Flight) {
     let m = Mission::default_mission().unwrap();
@@ -21,16 +23,11 @@ fn nominal_3dof() -> (Mission, Flight) {
 }
 
 fn rk4_reference() -> Flight {
-    let mut text = DEFAULT_MISSION_TOML.to_string();
-    for (from, to) in [
+    let m = common::nominal_with(&[
         ("method_3dof = \"adaptive\"", "method_3dof = \"rk4\""),
         ("step_3dof_s = 1.0", "step_3dof_s = 0.01"),
         ("coast_step_s = 0.5", "coast_step_s = 0.01"),
-    ] {
-        assert!(text.contains(from), "{from}");
-        text = text.replace(from, to);
-    }
-    let m = Mission::from_toml_str(&text, "rk4.toml", FileSource::Embedded).unwrap();
+    ]);
     fly(&m, FlightOptions { dof: Dof::Three })
 }
 

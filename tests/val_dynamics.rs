@@ -4,17 +4,11 @@ use lv_core::dynamics::{clock_ignition_s, Dof, PhaseContext, RigidBodyState, Sta
 use lv_core::frames::{dcm_from_quat, geodetic_to_ecef, Geodetic, Matrix3, Quaternion, Vector3};
 use lv_core::guidance::{Guidance, GuidanceMode};
 use lv_core::integrate::{step_fixed, Method, Point};
-use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
+use lv_core::mission::Mission;
 use lv_core::vehicle::G0_M_S2;
 
-fn mission_with(changes: &[(&str, &str)]) -> Mission {
-    let mut text = DEFAULT_MISSION_TOML.to_string();
-    for (from, to) in changes {
-        assert!(text.contains(from), "{from}");
-        text = text.replace(from, to);
-    }
-    Mission::from_toml_str(&text, "test.toml", FileSource::Embedded).unwrap()
-}
+mod common;
+use common::nominal_with as mission_with;
 
 fn context<'a>(
     m: &'a Mission,

@@ -6,28 +6,34 @@
 
 use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, EventKind, Flight, FlightOptions};
-use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
+use lv_core::mission::Mission;
+
+mod common;
+use common::nominal_with;
 
 /// The nominal with `method` in every regime (6DOF powered, 6DOF coasts, 3DOF) and the
 /// adaptive method at rtol 1e-9.
 fn mission(method: &str) -> Mission {
-    let mut text = DEFAULT_MISSION_TOML.to_string();
-    for (from, to) in [
-        // `method` and `coast_method`.
-        ("method = \"rk4\" ", format!("method = \"{method}\" ")),
+    let (powered, coast, three) = (
+        format!("method = \"{method}\"  #"),
+        format!("coast_method = \"{method}\" #"),
+        format!("method_3dof = \"{method}\""),
+    );
+    let m = nominal_with(&[
+        ("method = \"adaptive\"  #", &powered),
+        ("coast_method = \"rk4\" #", &coast),
+        ("method_3dof = \"adaptive\"", &three),
+        ("relative_tolerance = 1e-8", "relative_tolerance = 1e-9"),
         (
-            "method_3dof = \"adaptive\"",
-            format!("method_3dof = \"{method}\""),
+            "relative_tolerance_6dof = 2e-6",
+            "relative_tolerance_6dof = 1e-9",
         ),
-        (
-            "relative_tolerance = 1e-8",
-            "relative_tolerance = 1e-9".to_string(),
-        ),
-    ] {
-        assert!(text.contains(from), "{from}");
-        text = text.replace(from, &to);
-    }
-    Mission::from_toml_str(&text, "events.toml", FileSource::Embedded).unwrap()
+    ]);
+    let i = &m.integrator;
+    assert!([i.method, i.coast_method, i.method_3dof]
+        .iter()
+        .all(|&x| x == i.method_3dof));
+    m
 }
 
 fn event(f: &Flight, kind: EventKind) -> &lv_core::flight::FlightEvent {

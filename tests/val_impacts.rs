@@ -6,17 +6,11 @@ use lv_core::flight::{fly, FlightOptions};
 use lv_core::frames::{Geodetic, Vector3};
 use lv_core::iip::{instantaneous_impact_point, Planet};
 use lv_core::impact::{falls, FallRows, FallStatus};
-use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
+use lv_core::mission::Mission;
 use std::f64::consts::TAU;
 
-fn mission_with(changes: &[(&str, &str)]) -> Mission {
-    let mut text = DEFAULT_MISSION_TOML.to_string();
-    for (from, to) in changes {
-        assert!(text.contains(from), "{from}");
-        text = text.replacen(from, to, 1);
-    }
-    Mission::from_toml_str(&text, "impacts.toml", FileSource::Embedded).unwrap()
-}
+mod common;
+use common::nominal_with as mission_with;
 
 const MU: f64 = 3.986004418e14;
 const R_SPHERE_M: f64 = 6_371_000.0;

@@ -6,6 +6,8 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, Flight, FlightOptions, FlightStatus};
 use lv_core::mission::Mission;
 
+mod common;
+
 fn nominal(dof: Dof) -> (Mission, Flight) {
     let m = Mission::default_mission().unwrap();
     let f = fly(&m, FlightOptions { dof });
@@ -77,19 +79,22 @@ fn val_3dof_and_6dof_nominal_trajectories_agree() {
 #[test]
 fn val_rk4_and_the_adaptive_method_agree_on_insertion() {
     // The paper's fixed-step RK4 (0.0625 s powered, 0.5 s coast) against Dormand–Prince 5(4)
-    // with error control at rtol 1e-9: the bound is 100 m in insertion altitude.
-    let text = lv_core::mission::DEFAULT_MISSION_TOML
-        .replace("method = \"rk4\" ", "method = \"adaptive\" ")
-        .replace("relative_tolerance = 1e-8", "relative_tolerance = 1e-9");
-    assert!(!text.contains("\"rk4\""), "every regime adaptive");
-    let adaptive = lv_core::mission::Mission::from_toml_str(
-        &text,
-        "adaptive.toml",
-        lv_core::mission::FileSource::Embedded,
-    )
-    .unwrap();
+    // in every regime with error control at rtol 1e-9: the bound is 100 m in
+    // insertion altitude.
+    let adaptive = common::nominal_with(&[
+        ("coast_method = \"rk4\" #", "coast_method = \"adaptive\" #"),
+        (
+            "relative_tolerance_6dof = 2e-6",
+            "relative_tolerance_6dof = 1e-9",
+        ),
+    ]);
+    let rk4 = common::nominal_with(&[("method = \"adaptive\"  #", "method = \"rk4\"  #")]);
+    use lv_core::model::IntegratorMethod::{Adaptive, Rk4};
+    let (a, r) = (&adaptive.integrator, &rk4.integrator);
+    assert_eq!((a.method, a.coast_method), (Adaptive, Adaptive));
+    assert_eq!((r.method, r.coast_method, r.step_s), (Rk4, Rk4, 0.0625));
     let fa = fly(&adaptive, FlightOptions { dof: Dof::Six });
-    let (_, fr) = nominal(Dof::Six);
+    let fr = fly(&rk4, FlightOptions { dof: Dof::Six });
     let (ia, ir) = (fa.insertion.unwrap(), fr.insertion.unwrap());
     println!(
         "RK4 - adaptive at insertion: {:.1} m, {:.3} m/s",

@@ -30,6 +30,24 @@ pub fn read_fixture(name: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The nominal mission (`missions/minotaur1_sso.toml`) with each `(from, to)` of `changes`
+/// made in its text. Each `from` must occur exactly once, so that a change to the file
+/// that moves or duplicates the text fails here instead of quietly flying something else.
+pub fn nominal_with(changes: &[(&str, &str)]) -> lv_core::mission::Mission {
+    let mut text = lv_core::mission::DEFAULT_MISSION_TOML.to_string();
+    for (from, to) in changes {
+        let count = text.matches(from).count();
+        assert_eq!(count, 1, "{from:?} occurs {count} times in the nominal");
+        text = text.replacen(from, to, 1);
+    }
+    lv_core::mission::Mission::from_toml_str(
+        &text,
+        "nominal_with.toml",
+        lv_core::mission::FileSource::Embedded,
+    )
+    .unwrap()
+}
+
 /// Relative difference |a − b| / |b|.
 pub fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
