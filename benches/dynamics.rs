@@ -6,6 +6,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use lv_core::dynamics::{clock_ignition_s, derivative, Dof, PhaseContext};
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::guidance::{Guidance, GuidanceMode};
+use lv_core::integrate::OdeSystem;
 use lv_core::mission::Mission;
 use lv_core::vehicle::MassProperties;
 
@@ -40,6 +41,10 @@ fn dynamics(c: &mut Criterion) {
         derivative(&ctx, t_s, &x).unwrap();
         g.bench_function(format!("stage1_burn_{dof}"), |b| {
             b.iter(|| derivative(black_box(&ctx), black_box(t_s), black_box(&x)).unwrap())
+        });
+        // The integrator's stage evaluation: the rate without the diagnostics.
+        g.bench_function(format!("stage1_burn_{dof}_rate"), |b| {
+            b.iter(|| black_box(&ctx).rate(black_box(t_s), black_box(&x)).unwrap())
         });
     }
     g.finish();

@@ -1,7 +1,8 @@
 //! Criterion benches of whole flights: the nominal Minotaur-I mission, 6DOF and 3DOF, and
 //! OpenTsiolkovsky's sample mission (missions/bench/one_stage_1000s.toml, 3DOF) at its own
-//! 0.5 s step and at 0.01 s (issue 17's per-evaluation comparison). Each mission is built
-//! outside the measurement.
+//! 0.5 s step and at 0.01 s (issue 17's per-evaluation comparison); and the sample
+//! mission's `trajectory.csv` written to memory (its 1001 rows: the row quantities, the
+//! impact point of each, the text). Each mission is built outside the measurement.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lv_core::dynamics::Dof;
@@ -43,6 +44,15 @@ fn flights(c: &mut Criterion) {
             b.iter(|| fly(&m, FlightOptions { dof: Dof::Three }))
         });
     }
+    let flight = fly(&one_stage(0.5), FlightOptions { dof: Dof::Three });
+    let mut csv = Vec::with_capacity(1 << 20);
+    g.bench_function("one_stage_3dof_trajectory_csv", |b| {
+        b.iter(|| {
+            csv.clear();
+            lv_sens::flight_output::write_trajectory(&mut csv, &flight).unwrap();
+            csv.len()
+        })
+    });
     g.finish();
 }
 

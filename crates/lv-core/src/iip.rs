@@ -4,10 +4,11 @@
 //!
 //! The arc lies in the plane of the inertial position and velocity; its radius at an angle
 //! θ past the current position is the conic's, r = p / (1 + e cos(ν0 + θ)). The impact is
-//! the first θ where the arc's height above the planet's shape (WGS-84 or a sphere; the
-//! height does not depend on the turn about the polar axis) falls to zero: bracketed by the
-//! arc's closed-form crossings of the polar- and equatorial-radius spheres, between which
-//! the surface lies, and located by the event locator; the time of flight is Kepler's equation between the eccentric anomalies
+//! the first θ where the arc meets the planet's shape (WGS-84 or a sphere; where it does
+//! not depend on the turn about the polar axis), located on the shape's smooth surface
+//! level ((x² + y²)/a² + z²/b² − 1, the height's sign): bracketed by the arc's closed-form
+//! crossings of the polar- and equatorial-radius spheres, between which the surface lies,
+//! and located by the event locator; the time of flight is Kepler's equation between the eccentric anomalies
 //! of the two points, E0 from the state (tan E0 = r·v / √(μa) / (1 − r/a)) and E1 on the
 //! descending branch (cos E1 = (1 − r1/a)/e, sin E1 < 0).
 
@@ -100,9 +101,12 @@ pub fn instantaneous_impact_point(
     let u_r = r_eci.normalize();
     let u_t = h.normalize().cross(&u_r);
     let nu0 = el.true_anomaly_rad;
+    let (sin_nu0, cos_nu0) = crate::math::sin_cos(nu0);
     let at = |theta: f64| {
-        let r = p / (1.0 + e * (nu0 + theta).cos());
-        r * (theta.cos() * u_r + theta.sin() * u_t)
+        let (s, c) = crate::math::sin_cos(theta);
+        // cos(ν0 + θ) from the angle-sum identity: one sine-cosine an evaluation.
+        let r = p / (1.0 + e * (cos_nu0 * c - sin_nu0 * s));
+        r * (c * u_r + s * u_t)
     };
     // The surface lies between the polar and the equatorial radius, and on the descending
     // branch the arc's radius falls: the impact lies between the arc's crossings of those
@@ -120,8 +124,11 @@ pub fn instantaneous_impact_point(
         } else {
             0.0
         };
-    let lo = (theta_lo, -height(&at(theta_lo)));
-    let hi = (theta_hi, -height(&at(theta_hi)));
+    // Located on the surface level, which has the height's sign and zero without its
+    // inversion.
+    let below = |theta: f64| -shape.surface_level(&at(theta));
+    let lo = (theta_lo, below(theta_lo));
+    let hi = (theta_hi, below(theta_hi));
     let theta = if lo.1 >= 0.0 {
         // On the surface at the lower end already (an equatorial crossing).
         theta_lo
@@ -129,14 +136,9 @@ pub fn instantaneous_impact_point(
         // Above the surface at the polar radius: only by rounding, at the poles.
         theta_hi
     } else {
-        locate_crossing(
-            |t| Ok::<f64, ()>(-height(&at(t))),
-            lo,
-            hi,
-            ANGLE_TOLERANCE_RAD,
-        )
-        .ok()?
-        .t_at_or_above_s
+        locate_crossing(|t| Ok::<f64, ()>(below(t)), lo, hi, ANGLE_TOLERANCE_RAD)
+            .ok()?
+            .t_at_or_above_s
     };
     let r_impact_eci = at(theta);
     let tof = time_of_flight_s(

@@ -8,9 +8,10 @@ use serde::{Serialize, Serializer};
 use std::io;
 
 /// A number cell: the shortest text that reads back as the same `f64` (`1`, `0.1`,
-/// `1.5e-7`, `2e16`: Ryū's digits, decimal from 1e-5 to 1e16 and in exponent form beyond,
-/// without the `.0` it puts after a whole number), or an empty cell when the value is not
-/// finite (no value: a case without insertion, say).
+/// `1.5e-7`, `2e16`: the shortest round-trip digits, decimal from 1e-5 to 1e16 and in
+/// exponent form beyond, without a `.0` after a whole number or a `+` in the exponent: the
+/// text Ryū's writer gave), or an empty cell when the value is not finite (no value: a case
+/// without insertion, say).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
 
@@ -24,18 +25,30 @@ impl Default for Num {
 impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         if self.0.is_finite() {
-            let mut buffer = ryu::Buffer::new();
-            s.serialize_str(number_text(&mut buffer, self.0))
+            let mut buffer = zmij::Buffer::new();
+            let mut text = String::new();
+            push_number_text(&mut text, &mut buffer, self.0);
+            s.serialize_str(&text)
         } else {
             s.serialize_none()
         }
     }
 }
 
-/// The text of a finite number cell ([`Num`]), written in `buffer`.
-fn number_text(buffer: &mut ryu::Buffer, value: f64) -> &str {
+/// Appends the text of a finite number cell ([`Num`]) to `out`, formatted in `buffer`.
+fn push_number_text(out: &mut String, buffer: &mut zmij::Buffer, value: f64) {
     let text = buffer.format_finite(value);
-    text.strip_suffix(".0").unwrap_or(text)
+    let text = text.strip_suffix(".0").unwrap_or(text);
+    // A `+` is only ever the exponent's sign, within the last five bytes (`e+308`).
+    let tail = text.len().saturating_sub(5);
+    match text.as_bytes()[tail..].iter().position(|&b| b == b'+') {
+        Some(i) => {
+            let plus = tail + i;
+            out.push_str(&text[..plus]);
+            out.push_str(&text[plus + 1..]);
+        }
+        None => out.push_str(text),
+    }
 }
 
 /// One CSV line built cell by cell, the same text as the `csv` crate's serialization of
@@ -47,7 +60,7 @@ pub struct LineWriter {
     line: String,
     /// Whether the line has a cell yet (an empty first cell leaves `line` empty).
     has_cell: bool,
-    numbers: ryu::Buffer,
+    numbers: zmij::Buffer,
 }
 
 impl std::fmt::Debug for LineWriter {
@@ -63,8 +76,7 @@ impl LineWriter {
     pub fn number(&mut self, value: f64) {
         self.separate();
         if value.is_finite() {
-            let text = number_text(&mut self.numbers, value);
-            self.line.push_str(text);
+            push_number_text(&mut self.line, &mut self.numbers, value);
         }
     }
 
@@ -292,5 +304,55 @@ mod tests {
             header_line(&["a".into(), "b,c".into()]),
             "a,\"b,c\"".to_string()
         );
+    }
+
+    #[test]
+    fn val_number_text_is_ryus_for_random_and_edge_values() {
+        // Oracle: the ryu crate's shortest round-trip text (without its `.0`), which the
+        // tables were written with before; the new writer must give the same bytes.
+        let mut ryu_buffer = ryu::Buffer::new();
+        let mut zmij_buffer = zmij::Buffer::new();
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = || {
+            // splitmix64
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        let edges = [
+            0.0,
+            -0.0,
+            1.0,
+            1e-5,
+            9.999_999_999_999_999e-6,
+            1e15,
+            1e16,
+            1.234_567_890_123_456_8e17,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            -f64::MAX,
+        ];
+        let random_bits: Vec<f64> = (0..200_000).map(|_| f64::from_bits(next())).collect();
+        // Numbers of a trajectory's scale: a decimal mantissa times 10^-30..10^30.
+        let scaled: Vec<f64> = (0..200_000)
+            .map(|i| {
+                let mantissa = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                mantissa * 10f64.powi(i % 61 - 30)
+            })
+            .collect();
+        let mut text = String::new();
+        for v in edges.into_iter().chain(random_bits).chain(scaled) {
+            if !v.is_finite() {
+                continue;
+            }
+            let expected = ryu_buffer.format_finite(v);
+            let expected = expected.strip_suffix(".0").unwrap_or(expected);
+            text.clear();
+            push_number_text(&mut text, &mut zmij_buffer, v);
+            assert_eq!(text, expected, "{v:e}");
+        }
     }
 }

@@ -144,6 +144,24 @@ impl PlanetShape {
         }
     }
 
+    /// Where a planet-fixed (or inertial: it does not depend on the turn about the polar
+    /// axis) position `r` lies against the surface, without the height's inversion:
+    /// (x² + y²)/a² + z²/b² − 1 on the ellipsoid of semi-axes a, b, r²/R² − 1 on a sphere;
+    /// negative inside, zero on the surface, positive outside (the height's sign), and
+    /// smooth: the function a root finder locates a path's meeting with the surface on.
+    /// On a plane, the height.
+    #[inline]
+    pub fn surface_level(&self, r: &Vector3) -> f64 {
+        match *self {
+            Self::Wgs84 => {
+                let (a2, b2) = (wgs84::A_M * wgs84::A_M, wgs84::B_M * wgs84::B_M);
+                (r.x * r.x + r.y * r.y) / a2 + r.z * r.z / b2 - 1.0
+            }
+            Self::Sphere { radius_m } => r.norm_squared() / (radius_m * radius_m) - 1.0,
+            Self::Flat { .. } => r.x,
+        }
+    }
+
     /// The offset of `point` from `origin` in the local NED frame at `origin` (north, east,
     /// down), m: the local tangent plane of a map about `origin` (for WGS-84, pymap3d's
     /// `geodetic2ned`).
@@ -270,6 +288,27 @@ mod tests {
             reference_radius_m: 6_378_137.0,
         },
     ];
+
+    #[test]
+    fn the_surface_level_has_the_heights_sign_and_vanishes_on_the_surface() {
+        for shape in SHAPES {
+            for lat_deg in [-90.0, -61.0, -5.0, 0.0, 34.6, 89.0, 90.0] {
+                for lon_deg in [-179.0, -120.6, 0.0, 143.5] {
+                    let at = |alt_m: f64| {
+                        let p = Geodetic::from_degrees(lat_deg, lon_deg, alt_m);
+                        shape.surface_level(&shape.geodetic_to_ecef(&p))
+                    };
+                    assert!(
+                        at(1e-3) > 0.0 && at(-1e-3) < 0.0,
+                        "{shape:?} {lat_deg} {lon_deg}"
+                    );
+                    assert!(at(500e3) > 0.0 && at(-50e3) < 0.0);
+                    // On the surface: zero to rounding (a metre of height is ~3e-7).
+                    assert!(at(0.0).abs() < 1e-15, "{shape:?} {lat_deg}: {}", at(0.0));
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_local_tangent_plane_offset_round_trips_and_is_north_east_down() {
