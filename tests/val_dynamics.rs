@@ -209,3 +209,59 @@ fn val_vacuum_burn_without_gravity_gives_the_tsiolkovsky_delta_v() {
         "{dv} vs {expected}"
     );
 }
+
+#[test]
+fn the_integrators_rate_has_the_bits_of_the_full_derivative() {
+    // The integrator evaluates its stages with `rate` (no diagnostics; for a point mass
+    // that nothing steers, no attitude) and its step ends with `derivative`: both must be
+    // the same equations. Every row state of three missions (table aerodynamics, a wind
+    // profile with a gust and turbulence, a drag-only coast), in phases burning and not,
+    // on the pad and off, in both models.
+    use lv_core::dynamics::derivative;
+    use lv_core::flight::{fly, FlightOptions};
+    use lv_core::integrate::OdeSystem;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let missions = [
+        Mission::default_mission().unwrap(),
+        Mission::from_file(&root.join("missions/minotaur1_sso_wind.toml")).unwrap(),
+        Mission::from_file(&root.join("missions/bench/one_stage_1000s.toml")).unwrap(),
+    ];
+    let mut unsteered_checked = 0;
+    for m in &missions {
+        let g = Guidance::new(m);
+        let ignition_s = clock_ignition_s(m);
+        let modes = [GuidanceMode::GravityTurn, GuidanceMode::Vertical];
+        let dofs: &[Dof] = if m.vehicle.stages.len() == 1 {
+            &[Dof::Three]
+        } else {
+            &[Dof::Three, Dof::Six]
+        };
+        for &dof in dofs {
+            let flight = fly(m, FlightOptions { dof });
+            for row in flight.rows.iter().step_by(7) {
+                let x = row.state.pack();
+                let bottom = row.stage.index();
+                for mode in &modes {
+                    for (burning, on_pad) in [(true, false), (false, false), (false, true)] {
+                        let mut ctx = context(m, &g, &ignition_s, dof, bottom, Some(bottom), mode);
+                        ctx.active_burning = burning;
+                        ctx.on_pad = on_pad;
+                        let full = derivative(&ctx, row.t_s, &x).unwrap().0;
+                        let rate = ctx.rate(row.t_s, &x).unwrap();
+                        let bits =
+                            |v: &StateVector| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(
+                            bits(&rate),
+                            bits(&full),
+                            "{} {dof} t {} burning {burning}",
+                            m.name,
+                            row.t_s
+                        );
+                        unsteered_checked += usize::from(dof == Dof::Three && !burning && !on_pad);
+                    }
+                }
+            }
+        }
+    }
+    assert!(unsteered_checked > 300, "{unsteered_checked}");
+}

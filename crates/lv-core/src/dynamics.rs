@@ -252,8 +252,15 @@ impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
 
     /// [`derivative`] without building its [`Diagnostics`] (the equations inlined, so that
     /// what only the diagnostics need is not computed and nothing is copied out).
+    ///
+    /// A point mass that nothing steers takes a shorter way, [`unsteered_rate`].
     fn rate(&self, t_s: f64, y: &StateVector) -> Result<StateVector, FlightError> {
-        match evaluate::<false>(self, t_s, y) {
+        let r_ecef: Vector3 = y.fixed_rows::<3>(0).into_owned();
+        let geodetic = self.mission.shape.altitude_and_ned(&r_ecef);
+        if let Some(dx) = unsteered_rate(self, t_s, y, &geodetic)? {
+            return Ok(dx);
+        }
+        match evaluate::<false>(self, t_s, y, geodetic) {
             Ok((dx, _)) => Ok(dx),
             Err(e) => Err(e),
         }
@@ -503,7 +510,104 @@ pub fn derivative(
     t_s: f64,
     x: &StateVector,
 ) -> Result<(StateVector, Diagnostics), FlightError> {
-    evaluate::<true>(ctx, t_s, x)
+    let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
+    evaluate::<true>(ctx, t_s, x, ctx.mission.shape.altitude_and_ned(&r_ecef))
+}
+
+/// Whether anything may thrust in the phase: the active stage before its burnout event,
+/// or a burning booster group on stage 1. When not, the thrust is zero.
+fn may_thrust(ctx: &PhaseContext) -> bool {
+    (ctx.active_stage.is_some() && ctx.active_burning)
+        || (ctx.bottom_stage == 0
+            && !ctx.mission.vehicle.boosters.is_empty()
+            && ctx.boosters.iter().any(|b| b.attached && b.burning))
+}
+
+/// Whether the state is a point mass that nothing steers: 3DOF, off the pad, nothing
+/// thrusting. Its acceleration then needs an attitude only for a coefficient table in the
+/// air ([`unsteered_acceleration_ecef`]).
+fn unsteered(ctx: &PhaseContext) -> bool {
+    ctx.dof == Dof::Three && !ctx.on_pad && !may_thrust(ctx)
+}
+
+/// The non-gravitational acceleration of a point mass that nothing steers, ECEF, m/s²: its
+/// drag alone (along the air-relative velocity `v_air_ecef`, m/s, whatever the attitude;
+/// nothing below 1 mPa of dynamic pressure `qbar_pa`), for a body of `mass_kg`. `None`
+/// where the force depends on the attitude: a coefficient table in the air.
+fn unsteered_acceleration_ecef(
+    aero: Option<&Aerodynamics>,
+    qbar_pa: f64,
+    v_air_ecef: &Vector3,
+    mass_kg: f64,
+) -> Option<Vector3> {
+    match aero {
+        _ if qbar_pa <= 1e-3 => Some(Vector3::zeros()),
+        None => Some(Vector3::zeros()),
+        // The drag's direction is the velocity's in any axes.
+        Some(Aerodynamics::Drag(drag)) => {
+            Some(drag.force_body_n(qbar_pa, v_air_ecef, mass_kg) / mass_kg)
+        }
+        Some(Aerodynamics::Table(_)) => None,
+    }
+}
+
+/// ECEF acceleration from the non-gravitational one `a_nongrav_ecef` and gravity `g`
+/// (m/s²), with the centripetal and Coriolis terms of the turning frame at `r_ecef`,
+/// `v_ecef`: one expression for the two ways a point-mass rate is reached.
+#[inline(always)]
+fn ecef_acceleration(
+    a_nongrav_ecef: &Vector3,
+    g: &Vector3,
+    omega_e: &Vector3,
+    r_ecef: &Vector3,
+    v_ecef: &Vector3,
+) -> Vector3 {
+    a_nongrav_ecef + g - omega_e.cross(&omega_e.cross(r_ecef)) - 2.0 * omega_e.cross(v_ecef)
+}
+
+/// The rate of a point mass that nothing steers ([`unsteered`]), without the attitude
+/// command, the body axes or any air data but the density: the same bits as
+/// [`evaluate`]'s. `None` where it needs an attitude (a coefficient table in the air) or
+/// the state is not such a point mass: the full equations then.
+#[inline(always)]
+fn unsteered_rate(
+    ctx: &PhaseContext,
+    t_s: f64,
+    x: &StateVector,
+    (alt_geodetic_m, c_ned_ecef): &(f64, Matrix3),
+) -> Result<Option<StateVector>, FlightError> {
+    if !unsteered(ctx) {
+        return Ok(None);
+    }
+    let m = ctx.mission;
+    let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
+    let v_ecef: Vector3 = x.fixed_rows::<3>(3).into_owned();
+    let density = m
+        .atmosphere
+        .density_kg_m3(*alt_geodetic_m)
+        .map_err(|e| FlightError::Environment { t_s, source: e })?;
+    let v_air_ecef = if m.wind.is_calm() {
+        v_ecef
+    } else {
+        v_ecef - c_ned_ecef.tr_mul(&m.wind.velocity_ned_mps(*alt_geodetic_m))
+    };
+    let qbar_pa = dynamic_pressure_pa(density, v_air_ecef.norm());
+    let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(0.0);
+    let mass_kg = stack_mass(ctx, t_s).mass_kg;
+    let Some(a_nongrav) = unsteered_acceleration_ecef(aero, qbar_pa, &v_air_ecef, mass_kg) else {
+        return Ok(None);
+    };
+    let g = m
+        .gravity
+        .acceleration_ecef(&r_ecef, &c_ned_ecef.row(2).transpose())
+        .map_err(|e| FlightError::Environment { t_s, source: e })?;
+    let omega_e = m.earth_rotation.omega_ecef();
+    let mut dx = StateVector::zeros();
+    dx.fixed_rows_mut::<3>(0).copy_from(&v_ecef);
+    dx.fixed_rows_mut::<3>(3).copy_from(&ecef_acceleration(
+        &a_nongrav, &g, &omega_e, &r_ecef, &v_ecef,
+    ));
+    Ok(Some(dx))
 }
 
 /// The equations of motion, inlined into [`derivative`] and into the integrator's
@@ -514,6 +618,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
     ctx: &PhaseContext,
     t_s: f64,
     x: &StateVector,
+    (alt_geodetic_m, c_ned_ecef): (f64, Matrix3),
 ) -> Result<(StateVector, Diagnostics), FlightError> {
     let m = ctx.mission;
     let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
@@ -523,7 +628,6 @@ fn evaluate<const DIAGNOSTICS: bool>(
         Dof::Six => Some(RigidBodyState::unpack(x)),
         Dof::Three => None,
     };
-    let (alt_geodetic_m, c_ned_ecef) = m.shape.altitude_and_ned(&r_ecef);
     let air = m
         .atmosphere
         .state_at(alt_geodetic_m)
@@ -595,17 +699,33 @@ fn evaluate<const DIAGNOSTICS: bool>(
         None => Quaternion::identity(),
     };
     let v_air_body = c_body_ecef * v_air_ecef;
-    let speed = v_air_body.norm();
+    // A point mass that nothing steers: its drag from the ECEF air velocity, as
+    // [`unsteered_rate`] has it (the same bits); its attitude is the diagnostics' alone.
+    let unsteered_drag = if unsteered(ctx) {
+        let speed = v_air_ecef.norm();
+        let qbar_pa = dynamic_pressure_pa(air.density_kg_m3, speed);
+        let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(thrust_n);
+        unsteered_acceleration_ecef(aero, qbar_pa, &v_air_ecef, mass.mass_kg).map(|a| (a, speed))
+    } else {
+        None
+    };
+    let speed = unsteered_drag.map_or_else(|| v_air_body.norm(), |(_, speed)| speed);
     let mach = mach_number(speed, air.speed_of_sound_m_s);
     let qbar_pa = dynamic_pressure_pa(air.density_kg_m3, speed);
-    let (alpha_rad, beta_rad) = if speed > 1e-6 {
+    // Below 1 mPa of dynamic pressure (above about 400 km on an ascent) the aerodynamic
+    // force is under 10 mN and the table lookup is skipped.
+    let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(thrust_n);
+    let fins_flown = rigid.is_some() && m.vehicle.stages[ctx.bottom_stage].fins.is_some();
+    // The angles only where something reads them: the diagnostics, a coefficient table or
+    // fins in the air (not a drag-only body, or a coast above the air: their arc tangent
+    // and arc sine are a tenth of such a rate).
+    let angles_read = DIAGNOSTICS
+        || (qbar_pa > 1e-3 && (fins_flown || matches!(aero, Some(Aerodynamics::Table(_)))));
+    let (alpha_rad, beta_rad) = if speed > 1e-6 && angles_read {
         (angle_of_attack_rad(&v_air_body), sideslip_rad(&v_air_body))
     } else {
         (0.0, 0.0)
     };
-    // Below 1 mPa of dynamic pressure (above about 400 km on an ascent) the aerodynamic
-    // force is under 10 mN and the table lookup is skipped.
-    let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(thrust_n);
     let (f_aero_body, m_aero_body, outside_table) = match aero {
         Some(aero) if qbar_pa > 1e-3 => {
             let loads = aero.loads(mach, alpha_rad, beta_rad, qbar_pa, &v_air_body, &mass);
@@ -673,9 +793,11 @@ fn evaluate<const DIAGNOSTICS: bool>(
     if ctx.on_pad {
         return Ok((dx, diagnostics));
     }
-    let a_ecef = c_body_ecef.transpose() * specific_force_body + g
-        - omega_e.cross(&omega_e.cross(&r_ecef))
-        - 2.0 * omega_e.cross(&v_ecef);
+    let a_nongrav_ecef = match unsteered_drag {
+        Some((a, _)) => a,
+        None => c_body_ecef.transpose() * specific_force_body,
+    };
+    let a_ecef = ecef_acceleration(&a_nongrav_ecef, &g, &omega_e, &r_ecef, &v_ecef);
     dx.fixed_rows_mut::<3>(0).copy_from(&v_ecef);
     dx.fixed_rows_mut::<3>(3).copy_from(&a_ecef);
     if let Some(s) = rigid {

@@ -120,18 +120,24 @@ impl Inversion {
         }
         let r = (x * x + y * y + z * z).sqrt();
         // The parametric latitude's tangent as a ratio, tan β₀ = n / d with
-        // n = b z (r + e′² b) and d = a p r, then its sine and cosine without trigonometry
-        // (one division on the chain of dependent roots, not three).
+        // n = b z (r + e′² b) and d = a p r, so sin β₀ = n/h and cos β₀ = d/h with
+        // h = √(n² + d²). Bowring's latitude ratio (z + e′² b sin³β₀) / (p − e² a cos³β₀)
+        // is taken times h³: the same ratio without a division (its scale is undone by
+        // the normalization below). No overflow below |r| ~ 1e15 m.
         let (n, d) = (B_M * z * (r + EP2 * B_M), A_M * p * r);
-        let inv_nd = 1.0 / (n * n + d * d).sqrt();
-        let (s_beta, c_beta) = (n * inv_nd, d * inv_nd);
-        let lat_num = z + EP2 * B_M * s_beta * s_beta * s_beta;
-        let lat_den = p - E2 * A_M * c_beta * c_beta * c_beta;
-        let inv_hyp = 1.0 / (lat_num * lat_num + lat_den * lat_den).sqrt();
+        let h = (n * n + d * d).sqrt();
+        let h3 = h * h * h;
+        let lat_num = z * h3 + EP2 * B_M * n * n * n;
+        let lat_den = p * h3 - E2 * A_M * d * d * d;
+        let hyp = (lat_num * lat_num + lat_den * lat_den).sqrt();
+        let inv_hyp = 1.0 / hyp;
         let (s_lat, c_lat) = (lat_num * inv_hyp, lat_den * inv_hyp);
+        // The height p cos φ + z sin φ − a √(1 − e² sin²φ) over the one hypotenuse: two
+        // independent roots and one division rather than a chain of them.
+        let w = (lat_den * lat_den + (1.0 - E2) * lat_num * lat_num).sqrt();
         let inv_p = 1.0 / p;
         Self {
-            alt_m: p * c_lat + z * s_lat - A_M * (1.0 - E2 * s_lat * s_lat).sqrt(),
+            alt_m: (p * lat_den + z * lat_num - A_M * w) / hyp,
             lat_num,
             lat_den,
             lon_num: y,

@@ -76,6 +76,17 @@ impl AtmosphereModel {
             Self::Table(t) => t.state_at(alt_m),
         }
     }
+
+    /// The density alone at `alt_m`, kg/m³: the same bits as
+    /// [`Self::state_at`]`(alt_m)?.density_kg_m3`, and the same errors, at less cost where
+    /// the model computes the density apart (above 86 km in the 1976 standard, its
+    /// temperature, number density and speed of sound are skipped).
+    pub fn density_kg_m3(&self, alt_m: f64) -> Result<f64, EnvironmentError> {
+        match self {
+            Self::UsStandard1976 if alt_m.is_finite() => us1976::density_kg_m3(alt_m),
+            _ => Ok(self.state_at(alt_m)?.density_kg_m3),
+        }
+    }
 }
 
 impl std::fmt::Display for AtmosphereModel {
@@ -135,5 +146,39 @@ mod tests {
     fn helpers_match_definitions() {
         assert!((mach_number(680.58, 340.29) - 2.0).abs() < 1e-15);
         assert!((dynamic_pressure_pa(1.225, 100.0) - 6125.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_density_alone_is_the_states_density_to_the_bit() {
+        let exponential = AtmosphereModel::Exponential(ExponentialAtmosphere {
+            density_sea_level_kg_m3: 1.225,
+            pressure_sea_level_pa: 101_325.0,
+            scale_height_m: 7_200.0,
+        });
+        for model in [
+            AtmosphereModel::UsStandard1976,
+            exponential,
+            AtmosphereModel::None,
+        ] {
+            for k in 0..=2200 {
+                let alt_m = -5_000.0 + 517.3 * f64::from(k);
+                let state = model.state_at(alt_m).unwrap();
+                let rho = model.density_kg_m3(alt_m).unwrap();
+                assert_eq!(
+                    rho.to_bits(),
+                    state.density_kg_m3.to_bits(),
+                    "{model} {alt_m}"
+                );
+            }
+            assert_eq!(
+                model.density_kg_m3(f64::NAN).is_err(),
+                model.state_at(f64::NAN).is_err()
+            );
+        }
+        let us = AtmosphereModel::UsStandard1976;
+        assert_eq!(
+            us.density_kg_m3(-5000.1),
+            Err(us.state_at(-5000.1).unwrap_err())
+        );
     }
 }

@@ -98,6 +98,14 @@ pub(super) fn state_at(z_m: f64) -> Result<AtmosphereState, EnvironmentError> {
     })
 }
 
+/// The density alone at geometric altitude `z_m`: [`state_at`]'s, the same bits.
+pub(super) fn density_kg_m3(z_m: f64) -> Result<f64, EnvironmentError> {
+    if z_m <= Z7_M {
+        return Ok(state_at(z_m)?.density_kg_m3);
+    }
+    Ok(us1976_upper::density_kg_m3(z_m))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

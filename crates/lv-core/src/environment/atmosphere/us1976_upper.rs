@@ -36,7 +36,7 @@ fn hermite(values: &[f64], slopes: &[f64], z_m: f64) -> f64 {
 pub(super) fn state_at(z_m: f64) -> AtmosphereState {
     let (t, _) = temperature(z_m);
     let n_total = hermite(&LN_N, &D_LN_N, z_m).exp();
-    let rho = hermite(&LN_RHO, &D_LN_RHO, z_m).exp();
+    let rho = density_kg_m3(z_m);
     let mean_molecular_weight = rho * N_AVOGADRO / n_total;
     AtmosphereState {
         temperature_k: t,
@@ -46,6 +46,11 @@ pub(super) fn state_at(z_m: f64) -> AtmosphereState {
         // √(γ R* T / M); lvs continues that expression with the local mean molecular weight.
         speed_of_sound_m_s: (GAMMA * R_STAR * t / mean_molecular_weight).sqrt(),
     }
+}
+
+/// The density alone above 86 km, kg/m³ (what [`state_at`] computes it with).
+pub(super) fn density_kg_m3(z_m: f64) -> f64 {
+    hermite(&LN_RHO, &D_LN_RHO, z_m).exp()
 }
 
 #[cfg(test)]
