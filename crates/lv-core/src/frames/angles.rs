@@ -7,13 +7,15 @@ use std::f64::consts::TAU;
 /// Flight-path angle γ of a velocity given in NED components, rad in [−π/2, π/2]
 /// (positive climbing). Zero for a zero vector.
 pub fn flight_path_angle_rad(v_ned: &Vector3) -> f64 {
-    (-v_ned.z).atan2(v_ned.x.hypot(v_ned.y))
+    // √(x² + y²), not hypot: a velocity's squares neither overflow nor underflow.
+    let horizontal = (v_ned.x * v_ned.x + v_ned.y * v_ned.y).sqrt();
+    crate::math::atan2(-v_ned.z, horizontal)
 }
 
 /// Heading (azimuth from north, clockwise) of a velocity in NED components, rad in
 /// [0, 2π). Zero for a vertical or zero vector.
 pub fn heading_rad(v_ned: &Vector3) -> f64 {
-    v_ned.y.atan2(v_ned.x).rem_euclid(TAU)
+    crate::math::atan2(v_ned.y, v_ned.x).rem_euclid(TAU)
 }
 
 /// Angle of attack α = atan2(w, u) of the air-relative velocity in body components, rad.
@@ -35,9 +37,10 @@ pub fn sideslip_rad(v_air_body: &Vector3) -> f64 {
 /// Total angle of attack α_t, rad in [0, π]: the angle between the body x axis and the
 /// air-relative velocity of angle of attack α and sideslip β (cos α_t = cos α cos β).
 pub fn total_angle_of_attack_rad(alpha_rad: f64, beta_rad: f64) -> f64 {
-    let (sa, ca) = alpha_rad.sin_cos();
-    let (sb, cb) = beta_rad.sin_cos();
-    sb.hypot(sa * cb).atan2(ca * cb)
+    let (sa, ca) = crate::math::sin_cos(alpha_rad);
+    let (sb, cb) = crate::math::sin_cos(beta_rad);
+    let off_axis = (sb * sb + (sa * cb) * (sa * cb)).sqrt();
+    crate::math::atan2(off_axis, ca * cb)
 }
 
 /// `dcm_wind_from_body` for angle of attack α and sideslip β (rad): the wind x axis is the

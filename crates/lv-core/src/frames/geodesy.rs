@@ -150,11 +150,11 @@ impl Inversion {
     }
 
     fn lat_rad(&self) -> f64 {
-        self.lat_num.atan2(self.lat_den)
+        crate::math::atan2(self.lat_num, self.lat_den)
     }
 
     fn lon_rad(&self) -> f64 {
-        self.lon_num.atan2(self.lon_den)
+        crate::math::atan2(self.lon_num, self.lon_den)
     }
 
     fn dcm_ned_from_ecef(&self) -> Matrix3 {

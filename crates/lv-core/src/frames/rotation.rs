@@ -59,15 +59,15 @@ pub fn euler321_from_dcm(c: &Matrix3) -> Euler321 {
     if s_pitch.abs() > 1.0 - 1e-12 {
         // C21 = −sψ·cφ + cψ·sθ·sφ, C22 = cψ·cφ + sψ·sθ·sφ; with φ = 0: (−sψ, cψ).
         Euler321 {
-            yaw_rad: (-c[(1, 0)]).atan2(c[(1, 1)]),
+            yaw_rad: crate::math::atan2(-c[(1, 0)], c[(1, 1)]),
             pitch_rad,
             roll_rad: 0.0,
         }
     } else {
         Euler321 {
-            yaw_rad: c[(0, 1)].atan2(c[(0, 0)]),
+            yaw_rad: crate::math::atan2(c[(0, 1)], c[(0, 0)]),
             pitch_rad,
-            roll_rad: c[(1, 2)].atan2(c[(2, 2)]),
+            roll_rad: crate::math::atan2(c[(1, 2)], c[(2, 2)]),
         }
     }
 }

@@ -94,9 +94,9 @@ impl PlanetShape {
             Self::Sphere { radius_m } => {
                 let s = Spherical::of(r_ecef);
                 let g = Geodetic {
-                    lat_rad: r_ecef.z.atan2(s.p),
+                    lat_rad: crate::math::atan2(r_ecef.z, s.p),
                     lon_rad: if s.p > 0.0 {
-                        r_ecef.y.atan2(r_ecef.x)
+                        crate::math::atan2(r_ecef.y, r_ecef.x)
                     } else {
                         0.0
                     },
