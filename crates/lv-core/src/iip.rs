@@ -75,9 +75,8 @@ pub fn instantaneous_impact_point(
     if !shape.has_orbits() {
         return None;
     }
-    let height = |r: &Vector3| shape.altitude_m(r);
     let (r_eci, v_eci) = planet.earth_rotation.ecef_to_eci(t_s, r_ecef, v_ecef);
-    if height(&r_eci) <= ON_THE_GROUND_M {
+    if shape.altitude_m(&r_eci) <= ON_THE_GROUND_M {
         return Some(ImpactPoint {
             time_of_flight_s: 0.0,
             position: shape.ecef_to_geodetic(r_ecef),

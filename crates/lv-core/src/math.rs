@@ -3,7 +3,9 @@
 //! save and restore the floating-point rounding mode at every call, and cost 25–40 % more
 //! here (11.9 against 9.0 ns, 10.8 against 6.7 ns on this project's 2-core machine). Both
 //! are within one unit in the last place of the true value, and give the same bits on every
-//! platform. Elsewhere (start-up, outputs) `std`'s functions serve.
+//! platform. The frames module's output angles (a trajectory row's latitude, longitude,
+//! flight-path angles, heading and Euler angles) use them too; elsewhere (start-up, the
+//! orbit and guidance set-up) `std`'s functions serve.
 
 /// The four-quadrant arc tangent of `y / x`, rad in [−π, π] (as [`f64::atan2`]).
 #[inline]
