@@ -469,7 +469,18 @@ enum Condition {
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
 pub fn fly(mission: &Mission, options: FlightOptions) -> Flight {
-    let mut sim = Simulation::new(mission, options);
+    fly_watched(mission, options, &mut |_| {})
+}
+
+/// [`fly`], handing each trajectory row to `on_row` as it is made, in the order of
+/// [`Flight::rows`] (which holds them all as well): a writer can turn rows into text while
+/// the flight goes on.
+pub fn fly_watched(
+    mission: &Mission,
+    options: FlightOptions,
+    on_row: &mut dyn FnMut(&TrajectoryRow),
+) -> Flight {
+    let mut sim = Simulation::new(mission, options, on_row);
     match sim.run() {
         Ok(()) => {}
         Err(e) => {
@@ -500,6 +511,8 @@ fn expected_rows(mission: &Mission) -> usize {
 struct Simulation<'m> {
     mission: &'m Mission,
     options: FlightOptions,
+    /// Told of each row as it is added to `rows` ([`fly_watched`]).
+    on_row: &'m mut dyn FnMut(&TrajectoryRow),
     guidance: Guidance,
     t_s: f64,
     x: StateVector,
@@ -613,7 +626,11 @@ impl From<StepError<FlightError>> for FlightError {
 }
 
 impl<'m> Simulation<'m> {
-    fn new(mission: &'m Mission, options: FlightOptions) -> Self {
+    fn new(
+        mission: &'m Mission,
+        options: FlightOptions,
+        on_row: &'m mut dyn FnMut(&TrajectoryRow),
+    ) -> Self {
         let guidance = Guidance::new(mission);
         let state = initial_state(mission);
         let f = &mission.flight;
@@ -677,6 +694,7 @@ impl<'m> Simulation<'m> {
         let mut sim = Self {
             mission,
             options,
+            on_row,
             guidance,
             t_s: 0.0,
             x: state.pack(),
@@ -1074,10 +1092,11 @@ impl<'m> Simulation<'m> {
             self.refresh_fixed_mass();
             current = Point::at(&self.context(), self.t_s, self.x)?;
             if before != self.row_with(current.aux) {
-                self.rows.push(before);
+                self.add_row(before);
             }
         }
-        self.rows.push(self.row_with(current.aux));
+        let first = self.row_with(current.aux);
+        self.add_row(first);
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
         // The dense-output rows of one adaptive step (a buffer kept across steps: no
@@ -1242,7 +1261,8 @@ impl<'m> Simulation<'m> {
             };
             for p in inside.drain(..) {
                 self.track_extremes(p.t_s, &p.aux, None);
-                self.rows.push(self.row_at(p.t_s, &p.y, p.aux));
+                let row = self.row_at(p.t_s, &p.y, p.aux);
+                self.add_row(row);
             }
             self.adaptive_h = next_adaptive_h;
             self.stepping_adaptively = adaptive;
@@ -1260,7 +1280,8 @@ impl<'m> Simulation<'m> {
             let due = self.take_due();
             if fired.is_none() && due.is_empty() {
                 if output_due {
-                    self.rows.push(self.row_with(end.aux));
+                    let row = self.row_with(end.aux);
+                    self.add_row(row);
                 }
                 current = end;
             } else {
@@ -1285,9 +1306,9 @@ impl<'m> Simulation<'m> {
                 if self.events.len() > events_before || output_due {
                     let after = self.row_with(current.aux);
                     if arriving != after {
-                        self.rows.push(arriving);
+                        self.add_row(arriving);
                     }
-                    self.rows.push(after);
+                    self.add_row(after);
                 }
             }
             if self.status.is_none() && self.t_s >= max_time {
@@ -2202,6 +2223,12 @@ impl<'m> Simulation<'m> {
             self.drop_body("fairing".into(), mass, size, drag);
         }
         self.record_event(EventKind::FairingJettison);
+    }
+
+    /// Adds `row` to the trajectory, telling the watcher ([`fly_watched`]).
+    fn add_row(&mut self, row: TrajectoryRow) {
+        (self.on_row)(&row);
+        self.rows.push(row);
     }
 
     /// Adds an event to the timeline (its trajectory row is written by the main loop,

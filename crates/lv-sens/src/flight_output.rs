@@ -260,26 +260,140 @@ pub fn trajectory_columns_of(flight: &Flight) -> Vec<String> {
 /// [`TrajectoryLine`] (of its [`FinnedTrajectoryLine`] when the vehicle has fins), the same
 /// text as their serialization (tested), built cell by cell.
 pub fn write_trajectory<W: std::io::Write>(mut w: W, flight: &Flight) -> std::io::Result<()> {
-    let mut line = crate::table::LineWriter::default();
-    for column in trajectory_columns_of(flight) {
-        line.text(&column);
-    }
-    line.end(&mut w)?;
+    let mut text = TrajectoryText::new(flight.planet, flight.has_fins);
+    text.header(&mut w)?;
     for r in &flight.rows {
+        text.row(&mut w, r)?;
+    }
+    w.flush()
+}
+
+/// The text of `trajectory.csv` a line at a time ([`write_trajectory`]'s), for a writer
+/// given the rows one by one.
+#[derive(Debug)]
+pub struct TrajectoryText {
+    line: crate::table::LineWriter,
+    planet: Planet,
+    has_fins: bool,
+}
+
+impl TrajectoryText {
+    /// The text of a flight over `planet`, with the fin columns if `has_fins`.
+    pub fn new(planet: Planet, has_fins: bool) -> Self {
+        Self {
+            line: crate::table::LineWriter::default(),
+            planet,
+            has_fins,
+        }
+    }
+
+    /// The text of a flight of `mission` ([`Flight::planet`] and [`Flight::has_fins`] of
+    /// its flights).
+    pub fn of(mission: &Mission) -> Self {
+        Self::new(Planet::of(mission), mission.vehicle.has_fins())
+    }
+
+    /// Writes the header line.
+    pub fn header<W: std::io::Write + ?Sized>(&mut self, w: &mut W) -> std::io::Result<()> {
+        let mut columns = trajectory_columns();
+        if self.has_fins {
+            columns.extend(fin_columns());
+        }
+        for column in columns {
+            self.line.text(&column);
+        }
+        self.line.end(w)
+    }
+
+    /// Writes the line of `r`.
+    pub fn row<W: std::io::Write + ?Sized>(
+        &mut self,
+        w: &mut W,
+        r: &TrajectoryRow,
+    ) -> std::io::Result<()> {
+        let line = &mut self.line;
         line.number(r.t_s);
         line.text(&r.phase.to_string());
         line.text(&r.stage.to_string());
-        for v in trajectory_numbers(r, &flight.planet) {
+        for v in trajectory_numbers(r, &self.planet) {
             line.number(v);
         }
-        if flight.has_fins {
+        if self.has_fins {
             for v in fin_numbers(r) {
                 line.number(v);
             }
         }
-        line.end(&mut w)?;
+        line.end(w)
     }
-    w.flush()
+}
+
+/// Rows handed from a flight to the thread writing them ([`fly_writing_trajectory`]).
+enum RowsMessage {
+    Rows(Vec<TrajectoryRow>),
+    /// The flight ended: the file is complete.
+    End,
+}
+
+/// Rows a flight hands over at a time: few enough that the writer starts early, enough
+/// that the hand-overs cost nothing beside the text (32 rows are about 25 kB).
+const ROWS_PER_MESSAGE: usize = 32;
+
+/// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: a second thread
+/// turns the rows into text while the flight makes the next ones, so that on two cores the
+/// text (as long as a short flight) costs little more than its tail. The file is the bytes
+/// [`write_trajectory`] writes of the flight, put in place atomically
+/// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
+/// panics leaves no file. Returns the flight and how the writing went.
+pub fn fly_writing_trajectory(
+    mission: &Mission,
+    options: lv_core::flight::FlightOptions,
+    path: &std::path::Path,
+) -> (Flight, std::io::Result<()>) {
+    std::thread::scope(|scope| {
+        // Made inside the scope, so that a panic of the flight drops the sender before the
+        // scope waits for the writer: the writer then sees no end and keeps no file.
+        let (to_writer, from_flight) = std::sync::mpsc::channel::<RowsMessage>();
+        // The writer hands each batch's list back, emptied, for the flight to fill again:
+        // the rows in flight between the two stay in a few lists' memory.
+        let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<TrajectoryRow>>();
+        let writer = scope.spawn(move || {
+            crate::mission_file::write_atomically(path, |w| {
+                let mut text = TrajectoryText::of(mission);
+                text.header(w)?;
+                for message in from_flight {
+                    match message {
+                        RowsMessage::Rows(mut rows) => {
+                            for r in &rows {
+                                text.row(w, r)?;
+                            }
+                            rows.clear();
+                            let _ = to_flight.send(rows);
+                        }
+                        RowsMessage::End => return w.flush(),
+                    }
+                }
+                Err(std::io::Error::other("the flight stopped before its end"))
+            })
+        });
+        let mut batch = Vec::with_capacity(ROWS_PER_MESSAGE);
+        let flight = lv_core::flight::fly_watched(mission, options, &mut |r| {
+            batch.push(r.clone());
+            if batch.len() == ROWS_PER_MESSAGE {
+                let next = emptied
+                    .try_recv()
+                    .unwrap_or_else(|_| Vec::with_capacity(ROWS_PER_MESSAGE));
+                let full = std::mem::replace(&mut batch, next);
+                // A writer that failed has stopped reading; its error is returned below.
+                let _ = to_writer.send(RowsMessage::Rows(full));
+            }
+        });
+        let _ = to_writer.send(RowsMessage::Rows(batch));
+        let _ = to_writer.send(RowsMessage::End);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("the trajectory writer panicked")));
+        (flight, written)
+    })
 }
 
 /// One event of `summary.json`.
@@ -630,16 +744,19 @@ mod tests {
         (m, f)
     }
 
+    /// Pegasus XL: a vehicle with fins.
+    fn finned_mission() -> Mission {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../missions/pegasus_xl.toml");
+        Mission::from_file(&path).unwrap()
+    }
+
     #[test]
     fn the_trajectory_file_is_its_lines_serialized() {
         // The file written cell by cell against the csv crate's serialization of each
         // row's TrajectoryLine (FinnedTrajectoryLine with fins), byte for byte.
-        let finned = Mission::from_file(
-            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../../missions/pegasus_xl.toml"),
-        )
-        .unwrap();
         let (m, _) = flown();
+        let finned = finned_mission();
         for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
             let f = fly(&m, FlightOptions { dof });
             let mut written = Vec::new();
@@ -662,6 +779,46 @@ mod tests {
             assert_eq!(f.has_fins, dof == Dof::Six);
             assert!(written == expected, "{}", m.name);
         }
+    }
+
+    #[test]
+    fn the_trajectory_written_while_flying_is_the_file_of_the_flight() {
+        // The file the second thread writes as the rows come is write_trajectory's of the
+        // finished flight, byte for byte, with and without fins; and the flight is fly's.
+        let (m, _) = flown();
+        let finned = finned_mission();
+        let dir = std::env::temp_dir().join(format!("lvs-while-flying-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trajectory.csv");
+        for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
+            let options = FlightOptions { dof };
+            let (f, written) = fly_writing_trajectory(&m, options, &path);
+            written.unwrap();
+            let mut expected = Vec::new();
+            write_trajectory(&mut expected, &f).unwrap();
+            assert!(f.rows.len() > 3 * ROWS_PER_MESSAGE, "several hand-overs");
+            assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
+            assert!(f == fly(&m, options), "{}", m.name);
+        }
+        // Nothing else is left in the folder (no partial file).
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["trajectory.csv"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_trajectory_that_cannot_be_written_leaves_the_flight_whole() {
+        let (m, f) = flown();
+        let path = std::env::temp_dir()
+            .join(format!("lvs-no-such-folder-{}", std::process::id()))
+            .join("trajectory.csv");
+        let (g, written) = fly_writing_trajectory(&m, FlightOptions { dof: Dof::Three }, &path);
+        assert!(written.is_err());
+        assert!(g == f);
+        assert!(!path.exists());
     }
 
     #[test]

@@ -94,7 +94,7 @@ impl LineWriter {
     }
 
     /// The line so far is ended and written to `w`, and a new one begun.
-    pub fn end(&mut self, w: &mut impl io::Write) -> io::Result<()> {
+    pub fn end<W: io::Write + ?Sized>(&mut self, w: &mut W) -> io::Result<()> {
         self.line.push('\n');
         w.write_all(self.line.as_bytes())?;
         self.line.clear();

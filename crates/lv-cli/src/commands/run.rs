@@ -2,11 +2,12 @@
 
 use crate::output::{summary_json, write_atomically, write_impacts, write_trajectory};
 use crate::BadInput;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
-use lv_core::flight::{fly, FlightOptions};
+use lv_core::flight::FlightOptions;
 use lv_core::impact::FallRows;
 use lv_core::params::Parameter;
+use lv_sens::flight_output::fly_writing_trajectory;
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -52,12 +53,13 @@ pub fn run(
     let mut doc = super::load_document(path)?;
     apply_sets(&mut doc, sets)?;
     let mission = doc.build()?;
-    let flight = fly(&mission, FlightOptions { dof });
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
-    write_atomically(&out_dir.join("trajectory.csv"), |w| {
-        write_trajectory(w, &flight)
-    })?;
+    // The trajectory's text is written on a second thread while the flight goes on.
+    let trajectory_path = out_dir.join("trajectory.csv");
+    let (flight, written) =
+        fly_writing_trajectory(&mission, FlightOptions { dof }, &trajectory_path);
+    written.with_context(|| format!("writing {}", trajectory_path.display()))?;
     let fall_rows = if fall_trajectories {
         FallRows::EveryInterval
     } else {
