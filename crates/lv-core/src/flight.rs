@@ -469,18 +469,30 @@ enum Condition {
 
 /// Flies a mission from the pad to final-stage burnout (or impact, or the time limit).
 pub fn fly(mission: &Mission, options: FlightOptions) -> Flight {
-    fly_watched(mission, options, &mut |_| {})
+    fly_inner(mission, options, None)
 }
 
-/// [`fly`], handing each trajectory row to `on_row` as it is made, in the order of
-/// [`Flight::rows`] (which holds them all as well): a writer can turn rows into text while
-/// the flight goes on.
-pub fn fly_watched(
+/// [`fly`], handing each trajectory row to `take_row` as it is made (in time order)
+/// instead of keeping it: the flight returned has no [`Flight::rows`]. A writer can turn
+/// the rows into text while the flight goes on and give them back afterwards
+/// (`lv_sens::flight_output::fly_writing_trajectory`).
+pub fn fly_handing_rows(
     mission: &Mission,
     options: FlightOptions,
-    on_row: &mut dyn FnMut(&TrajectoryRow),
+    take_row: &mut dyn FnMut(TrajectoryRow),
 ) -> Flight {
-    let mut sim = Simulation::new(mission, options, on_row);
+    fly_inner(mission, options, Some(take_row))
+}
+
+fn fly_inner(
+    mission: &Mission,
+    options: FlightOptions,
+    take_row: Option<&mut dyn FnMut(TrajectoryRow)>,
+) -> Flight {
+    // Each borrow shortened to the flight's (a trait object's bound coerces; inside an
+    // Option it does not).
+    let take_row = take_row.map(|take| take as &mut dyn FnMut(TrajectoryRow));
+    let mut sim = Simulation::new(mission, options, take_row);
     match sim.run() {
         Ok(()) => {}
         Err(e) => {
@@ -498,7 +510,7 @@ const MOST_ROWS_RESERVED: f64 = 10_000.0;
 /// The rows a flight of `mission` is expected to write: one per output interval up to its
 /// end time (its time limit without one), and some for its events; reserved at once so
 /// that the list is not copied as it grows.
-fn expected_rows(mission: &Mission) -> usize {
+pub fn expected_rows(mission: &Mission) -> usize {
     let end_s = mission
         .flight
         .end_time_s
@@ -511,8 +523,8 @@ fn expected_rows(mission: &Mission) -> usize {
 struct Simulation<'m> {
     mission: &'m Mission,
     options: FlightOptions,
-    /// Told of each row as it is added to `rows` ([`fly_watched`]).
-    on_row: &'m mut dyn FnMut(&TrajectoryRow),
+    /// Takes each row instead of `rows` ([`fly_handing_rows`]).
+    take_row: Option<&'m mut dyn FnMut(TrajectoryRow)>,
     guidance: Guidance,
     t_s: f64,
     x: StateVector,
@@ -629,7 +641,7 @@ impl<'m> Simulation<'m> {
     fn new(
         mission: &'m Mission,
         options: FlightOptions,
-        on_row: &'m mut dyn FnMut(&TrajectoryRow),
+        take_row: Option<&'m mut dyn FnMut(TrajectoryRow)>,
     ) -> Self {
         let guidance = Guidance::new(mission);
         let state = initial_state(mission);
@@ -694,7 +706,11 @@ impl<'m> Simulation<'m> {
         let mut sim = Self {
             mission,
             options,
-            on_row,
+            rows: match take_row {
+                Some(_) => Vec::new(),
+                None => Vec::with_capacity(expected_rows(mission)),
+            },
+            take_row,
             guidance,
             t_s: 0.0,
             x: state.pack(),
@@ -705,7 +721,6 @@ impl<'m> Simulation<'m> {
             fairing_on: mission.vehicle.fairing.is_some(),
             on_pad: mission.flight.initial_state.is_none(),
             schedule,
-            rows: Vec::with_capacity(expected_rows(mission)),
             dropped: Vec::new(),
             events: Vec::new(),
             insertion: None,
@@ -2225,10 +2240,12 @@ impl<'m> Simulation<'m> {
         self.record_event(EventKind::FairingJettison);
     }
 
-    /// Adds `row` to the trajectory, telling the watcher ([`fly_watched`]).
+    /// Adds `row` to the trajectory (or hands it over: [`fly_handing_rows`]).
     fn add_row(&mut self, row: TrajectoryRow) {
-        (self.on_row)(&row);
-        self.rows.push(row);
+        match &mut self.take_row {
+            Some(take) => take(row),
+            None => self.rows.push(row),
+        }
     }
 
     /// Adds an event to the timeline (its trajectory row is written by the main loop,

@@ -338,12 +338,18 @@ enum RowsMessage {
 /// that the hand-overs cost nothing beside the text (32 rows are about 25 kB).
 const ROWS_PER_MESSAGE: usize = 32;
 
-/// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: a second thread
-/// turns the rows into text while the flight makes the next ones, so that on two cores the
-/// text (as long as a short flight) costs little more than its tail. The file is the bytes
+/// Lists of [`ROWS_PER_MESSAGE`] rows passed between the flight and the writer, and back
+/// emptied: a flight ahead of its writer waits for one rather than taking new memory.
+const LISTS_IN_TURN: usize = 4;
+
+/// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: the flight hands
+/// its rows ([`lv_core::flight::fly_handing_rows`]) to a second thread, which turns them
+/// into text while the flight makes the next ones and keeps them, so that on two cores
+/// the text costs little more than its last rows. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
 /// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
-/// panics leaves no file. Returns the flight and how the writing went.
+/// panics leaves no file. Returns the flight, with all its rows whatever became of the
+/// file, and how the writing went.
 pub fn fly_writing_trajectory(
     mission: &Mission,
     options: lv_core::flight::FlightOptions,
@@ -353,46 +359,78 @@ pub fn fly_writing_trajectory(
         // Made inside the scope, so that a panic of the flight drops the sender before the
         // scope waits for the writer: the writer then sees no end and keeps no file.
         let (to_writer, from_flight) = std::sync::mpsc::channel::<RowsMessage>();
-        // The writer hands each batch's list back, emptied, for the flight to fill again:
-        // the rows in flight between the two stay in a few lists' memory.
         let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<TrajectoryRow>>();
         let writer = scope.spawn(move || {
-            crate::mission_file::write_atomically(path, |w| {
+            let mut rows = Vec::with_capacity(lv_core::flight::expected_rows(mission));
+            let mut ended = false;
+            let keep = |mut list: Vec<TrajectoryRow>, rows: &mut Vec<TrajectoryRow>| {
+                rows.append(&mut list);
+                let _ = to_flight.send(list);
+            };
+            let written = crate::mission_file::write_atomically(path, |w| {
                 let mut text = TrajectoryText::of(mission);
-                text.header(w)?;
-                for message in from_flight {
+                let mut failed = text.header(w).err();
+                for message in from_flight.iter() {
                     match message {
-                        RowsMessage::Rows(mut rows) => {
-                            for r in &rows {
-                                text.row(w, r)?;
+                        RowsMessage::Rows(list) => {
+                            for r in &list {
+                                if failed.is_none() {
+                                    failed = text.row(w, r).err();
+                                }
                             }
-                            rows.clear();
-                            let _ = to_flight.send(rows);
+                            keep(list, &mut rows);
                         }
-                        RowsMessage::End => return w.flush(),
+                        RowsMessage::End => {
+                            ended = true;
+                            break;
+                        }
                     }
                 }
-                Err(std::io::Error::other("the flight stopped before its end"))
-            })
+                match (failed, ended) {
+                    (Some(e), _) => Err(e),
+                    (None, false) => {
+                        Err(std::io::Error::other("the flight stopped before its end"))
+                    }
+                    (None, true) => w.flush(),
+                }
+            });
+            // The rows the file did not take (it could not be made, or failed).
+            while !ended {
+                match from_flight.recv() {
+                    Ok(RowsMessage::Rows(list)) => keep(list, &mut rows),
+                    Ok(RowsMessage::End) | Err(_) => ended = true,
+                }
+            }
+            (rows, written)
         });
-        let mut batch = Vec::with_capacity(ROWS_PER_MESSAGE);
-        let flight = lv_core::flight::fly_watched(mission, options, &mut |r| {
-            batch.push(r.clone());
-            if batch.len() == ROWS_PER_MESSAGE {
-                let next = emptied
-                    .try_recv()
-                    .unwrap_or_else(|_| Vec::with_capacity(ROWS_PER_MESSAGE));
-                let full = std::mem::replace(&mut batch, next);
-                // A writer that failed has stopped reading; its error is returned below.
-                let _ = to_writer.send(RowsMessage::Rows(full));
+        let mut lists_made = 1;
+        let mut list = Vec::with_capacity(ROWS_PER_MESSAGE);
+        let mut flight = lv_core::flight::fly_handing_rows(mission, options, &mut |r| {
+            list.push(r);
+            if list.len() == ROWS_PER_MESSAGE {
+                let next = match emptied.try_recv() {
+                    Ok(l) => Some(l),
+                    Err(_) if lists_made < LISTS_IN_TURN => None,
+                    // All lists are with the writer: wait for one (none if it has stopped).
+                    Err(_) => emptied.recv().ok(),
+                };
+                let next = next.unwrap_or_else(|| {
+                    lists_made += 1;
+                    Vec::with_capacity(ROWS_PER_MESSAGE)
+                });
+                // A writer that has stopped returns an error below.
+                let _ = to_writer.send(RowsMessage::Rows(std::mem::replace(&mut list, next)));
             }
         });
-        let _ = to_writer.send(RowsMessage::Rows(batch));
+        let _ = to_writer.send(RowsMessage::Rows(list));
         let _ = to_writer.send(RowsMessage::End);
-        let written = writer
-            .join()
-            .unwrap_or_else(|_| Err(std::io::Error::other("the trajectory writer panicked")));
-        (flight, written)
+        match writer.join() {
+            Ok((rows, written)) => {
+                flight.rows = rows;
+                (flight, written)
+            }
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
     })
 }
 
