@@ -290,6 +290,55 @@ pub struct TrajectoryRow {
     pub euler_ned: Euler321,
 }
 
+/// What a flight knows of a trajectory row as it makes it: everything of the
+/// [`TrajectoryRow`] but what follows from these fields ([`TrajectoryRow::of_state`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowState {
+    /// Mission time, s.
+    pub t_s: f64,
+    /// The guidance law in force.
+    pub phase: GuidancePhase,
+    /// The bottom stage.
+    pub stage: StageNumber,
+    /// State.
+    pub state: RigidBodyState,
+    /// Derived quantities.
+    pub diagnostics: Diagnostics,
+}
+
+impl TrajectoryRow {
+    /// The row of `r` flown in `mission`: its geodetic position on the mission's shape,
+    /// inertial velocity (ECEF axes, the mission's Earth rotation), flight-path angles,
+    /// heading and Euler angles relative to NED.
+    pub fn of_state(r: RowState, mission: &Mission) -> Self {
+        let RowState {
+            t_s,
+            phase,
+            stage,
+            state: s,
+            diagnostics: d,
+        } = r;
+        let c_ned = d.dcm_ned_from_ecef;
+        let v_inertial_ecef = s.v_ecef + mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
+        let v_ned = c_ned * s.v_ecef;
+        // C_body_ned = C_body_ecef · C_ned_ecefᵀ (no quaternion of the NED frame).
+        let c_body_ned = dcm_from_quat(&d.q_body_from_ecef) * c_ned.transpose();
+        TrajectoryRow {
+            t_s,
+            phase,
+            stage,
+            geodetic: mission.shape.ecef_to_geodetic(&s.r_ecef),
+            state: s,
+            diagnostics: d,
+            v_inertial_ecef,
+            gamma_rel_rad: flight_path_angle_rad(&v_ned),
+            gamma_inertial_rad: flight_path_angle_rad(&(c_ned * v_inertial_ecef)),
+            heading_rad: heading_rad(&v_ned),
+            euler_ned: euler321_from_dcm(&c_body_ned),
+        }
+    }
+}
+
 /// The state at insertion (final-stage burnout).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Insertion {
@@ -473,13 +522,14 @@ pub fn fly(mission: &Mission, options: FlightOptions) -> Flight {
 }
 
 /// [`fly`], handing each trajectory row to `take_row` as it is made (in time order)
-/// instead of keeping it: the flight returned has no [`Flight::rows`]. A writer can turn
-/// the rows into text while the flight goes on and give them back afterwards
-/// (`lv_sens::flight_output::fly_writing_trajectory`).
+/// instead of keeping it: the flight returned has no [`Flight::rows`]. Each is handed as
+/// its [`RowState`], its [`TrajectoryRow::of_state`] the row [`fly`] keeps. A writer can
+/// complete the rows and turn them into text while the flight goes on, and give them back
+/// afterwards (`lv_sens::flight_output::fly_writing_trajectory`).
 pub fn fly_handing_rows(
     mission: &Mission,
     options: FlightOptions,
-    take_row: &mut dyn FnMut(TrajectoryRow),
+    take_row: &mut dyn FnMut(RowState),
 ) -> Flight {
     fly_inner(mission, options, Some(take_row))
 }
@@ -487,11 +537,11 @@ pub fn fly_handing_rows(
 fn fly_inner(
     mission: &Mission,
     options: FlightOptions,
-    take_row: Option<&mut dyn FnMut(TrajectoryRow)>,
+    take_row: Option<&mut dyn FnMut(RowState)>,
 ) -> Flight {
     // Each borrow shortened to the flight's (a trait object's bound coerces; inside an
     // Option it does not).
-    let take_row = take_row.map(|take| take as &mut dyn FnMut(TrajectoryRow));
+    let take_row = take_row.map(|take| take as &mut dyn FnMut(RowState));
     let mut sim = Simulation::new(mission, options, take_row);
     match sim.run() {
         Ok(()) => {}
@@ -524,7 +574,7 @@ struct Simulation<'m> {
     mission: &'m Mission,
     options: FlightOptions,
     /// Takes each row instead of `rows` ([`fly_handing_rows`]).
-    take_row: Option<&'m mut dyn FnMut(TrajectoryRow)>,
+    take_row: Option<&'m mut dyn FnMut(RowState)>,
     guidance: Guidance,
     t_s: f64,
     x: StateVector,
@@ -641,7 +691,7 @@ impl<'m> Simulation<'m> {
     fn new(
         mission: &'m Mission,
         options: FlightOptions,
-        take_row: Option<&'m mut dyn FnMut(TrajectoryRow)>,
+        take_row: Option<&'m mut dyn FnMut(RowState)>,
     ) -> Self {
         let guidance = Guidance::new(mission);
         let state = initial_state(mission);
@@ -2178,30 +2228,18 @@ impl<'m> Simulation<'m> {
     }
 
     /// A row from diagnostics already computed at the current state.
-    fn row_with(&self, d: Diagnostics) -> TrajectoryRow {
+    fn row_with(&self, d: Diagnostics) -> RowState {
         self.row_at(self.t_s, &self.x, d)
     }
 
     /// The row of state `x` at `t_s` (s) within the current step, with its diagnostics.
-    fn row_at(&self, t_s: f64, x: &StateVector, d: Diagnostics) -> TrajectoryRow {
-        let s = RigidBodyState::unpack(x);
-        let c_ned = d.dcm_ned_from_ecef;
-        let v_inertial_ecef = self.v_inertial_ecef(&s);
-        let v_ned = c_ned * s.v_ecef;
-        // C_body_ned = C_body_ecef · C_ned_ecefᵀ (no quaternion of the NED frame).
-        let c_body_ned = dcm_from_quat(&d.q_body_from_ecef) * c_ned.transpose();
-        TrajectoryRow {
+    fn row_at(&self, t_s: f64, x: &StateVector, d: Diagnostics) -> RowState {
+        RowState {
             t_s,
             phase: self.mode.phase(),
             stage: StageNumber::of_index(self.bottom),
-            geodetic: self.mission.shape.ecef_to_geodetic(&s.r_ecef),
-            state: s,
+            state: RigidBodyState::unpack(x),
             diagnostics: d,
-            v_inertial_ecef,
-            gamma_rel_rad: flight_path_angle_rad(&v_ned),
-            gamma_inertial_rad: flight_path_angle_rad(&(c_ned * v_inertial_ecef)),
-            heading_rad: heading_rad(&v_ned),
-            euler_ned: euler321_from_dcm(&c_body_ned),
         }
     }
 
@@ -2241,10 +2279,10 @@ impl<'m> Simulation<'m> {
     }
 
     /// Adds `row` to the trajectory (or hands it over: [`fly_handing_rows`]).
-    fn add_row(&mut self, row: TrajectoryRow) {
+    fn add_row(&mut self, row: RowState) {
         match &mut self.take_row {
             Some(take) => take(row),
-            None => self.rows.push(row),
+            None => self.rows.push(TrajectoryRow::of_state(row, self.mission)),
         }
     }
 

@@ -6,7 +6,7 @@
 use crate::record::{CaseStatus, InsertionRecord};
 use crate::table::{header, Num, Shown};
 use lv_core::dynamics::Dof;
-use lv_core::flight::{Flight, FlightEvent, FlightStatus, TrajectoryRow};
+use lv_core::flight::{Flight, FlightEvent, FlightStatus, RowState, TrajectoryRow};
 use lv_core::frames::total_angle_of_attack_rad;
 use lv_core::guidance::GuidancePhase;
 use lv_core::iip::{instantaneous_impact_point, Planet};
@@ -329,7 +329,7 @@ impl TrajectoryText {
 
 /// Rows handed from a flight to the thread writing them ([`fly_writing_trajectory`]).
 enum RowsMessage {
-    Rows(Vec<TrajectoryRow>),
+    Rows(Vec<RowState>),
     /// The flight ended: the file is complete.
     End,
 }
@@ -343,8 +343,9 @@ const ROWS_PER_MESSAGE: usize = 32;
 const LISTS_IN_TURN: usize = 4;
 
 /// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: the flight hands
-/// its rows ([`lv_core::flight::fly_handing_rows`]) to a second thread, which turns them
-/// into text while the flight makes the next ones and keeps them, so that on two cores
+/// its rows ([`lv_core::flight::fly_handing_rows`]) to a second thread, which completes
+/// them, turns them into text while the flight makes the next ones and keeps them, so
+/// that on two cores
 /// the text costs little more than its last rows. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
 /// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
@@ -359,12 +360,20 @@ pub fn fly_writing_trajectory(
         // Made inside the scope, so that a panic of the flight drops the sender before the
         // scope waits for the writer: the writer then sees no end and keeps no file.
         let (to_writer, from_flight) = std::sync::mpsc::channel::<RowsMessage>();
-        let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<TrajectoryRow>>();
+        let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<RowState>>();
         let writer = scope.spawn(move || {
             let mut rows = Vec::with_capacity(lv_core::flight::expected_rows(mission));
             let mut ended = false;
-            let keep = |mut list: Vec<TrajectoryRow>, rows: &mut Vec<TrajectoryRow>| {
-                rows.append(&mut list);
+            // The rows of a list made whole and kept (each passed to `write` first), the
+            // list handed back.
+            let keep = |mut list: Vec<RowState>,
+                        rows: &mut Vec<TrajectoryRow>,
+                        write: &mut dyn FnMut(&TrajectoryRow)| {
+                for r in list.drain(..) {
+                    let row = TrajectoryRow::of_state(r, mission);
+                    write(&row);
+                    rows.push(row);
+                }
                 let _ = to_flight.send(list);
             };
             let written = crate::mission_file::write_atomically(path, |w| {
@@ -372,14 +381,11 @@ pub fn fly_writing_trajectory(
                 let mut failed = text.header(w).err();
                 for message in from_flight.iter() {
                     match message {
-                        RowsMessage::Rows(list) => {
-                            for r in &list {
-                                if failed.is_none() {
-                                    failed = text.row(w, r).err();
-                                }
+                        RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r| {
+                            if failed.is_none() {
+                                failed = text.row(w, r).err();
                             }
-                            keep(list, &mut rows);
-                        }
+                        }),
                         RowsMessage::End => {
                             ended = true;
                             break;
@@ -397,7 +403,7 @@ pub fn fly_writing_trajectory(
             // The rows the file did not take (it could not be made, or failed).
             while !ended {
                 match from_flight.recv() {
-                    Ok(RowsMessage::Rows(list)) => keep(list, &mut rows),
+                    Ok(RowsMessage::Rows(list)) => keep(list, &mut rows, &mut |_| {}),
                     Ok(RowsMessage::End) | Err(_) => ended = true,
                 }
             }
