@@ -82,15 +82,11 @@ pub fn run(
         serde_json::to_writer_pretty(&mut *w, &summary)?;
         writeln!(w)
     })?;
-    print_summary(
-        &mut io::stdout().lock(),
-        &mission,
-        &flight,
-        &falls,
-        dof,
-        out_dir,
-        path,
-    )?;
+    // One write for the whole summary (stdout writes a line at a time: 25 system calls).
+    let mut out = io::BufWriter::new(io::stdout().lock());
+    print_summary(&mut out, &mission, &flight, &falls, dof, out_dir, path)?;
+    out.flush()?;
+    drop(out);
     if plot {
         super::plot::after(out_dir, mission.target.as_ref())?;
     }
