@@ -65,7 +65,16 @@ pub fn run(
     } else {
         FallRows::Ends
     };
-    let falls = lv_core::impact::falls(&mission, &flight, fall_rows);
+    // Each dropped body's fall is a flight of its own (Minotaur-I's four took 4 ms in
+    // turn): flown side by side, in the order they left (rayon keeps it); fewer than two
+    // need no thread pool.
+    let fall_of = |b| lv_core::impact::fall(&mission, b, fall_rows);
+    let falls: Vec<_> = if flight.dropped.len() < 2 {
+        flight.dropped.iter().map(fall_of).collect()
+    } else {
+        use rayon::prelude::*;
+        flight.dropped.par_iter().map(fall_of).collect()
+    };
     write_atomically(&out_dir.join("impacts.csv"), |w| {
         Ok(write_impacts(w, &falls)?)
     })?;
