@@ -5,8 +5,9 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::{fly, FlightOptions};
 use lv_core::frames::{Geodetic, Vector3};
 use lv_core::iip::{instantaneous_impact_point, Planet};
-use lv_core::impact::{falls, FallRows, FallStatus};
+use lv_core::impact::{FallRows, FallStatus};
 use lv_core::mission::Mission;
+use lv_sens::flight_output::falls;
 use std::f64::consts::TAU;
 
 mod common;

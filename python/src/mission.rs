@@ -7,7 +7,7 @@ use lv_core::flight::{fly, FlightOptions};
 use lv_core::mission::{FileSource, MissionDocument};
 use lv_core::params::Parameter;
 use lv_sens::flight_output::{
-    fin_numbers, summary_json, trajectory_numbers, FIN_NUMBERS, TRAJECTORY_NUMBERS,
+    falls, fin_numbers, summary_json, trajectory_numbers, FIN_NUMBERS, TRAJECTORY_NUMBERS,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -215,7 +215,7 @@ impl Mission {
         let mission = self.doc.build().map_err(from_mission)?;
         let (flight, falls) = py.allow_threads(|| {
             let flight = fly(&mission, FlightOptions { dof });
-            let falls = lv_core::impact::falls(&mission, &flight, lv_core::impact::FallRows::Ends);
+            let falls = falls(&mission, &flight, lv_core::impact::FallRows::Ends);
             (flight, falls)
         });
         let summary = summary_json(&mission, &flight, &falls, dof).to_string();

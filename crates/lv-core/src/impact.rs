@@ -250,16 +250,6 @@ pub fn droppable_bodies(mission: &Mission) -> Vec<String> {
     boosters.chain(stages).chain(fairing).collect()
 }
 
-/// The falls of everything `flight` dropped, in the order they left, keeping `rows` of
-/// each.
-pub fn falls(mission: &Mission, flight: &Flight, rows: FallRows) -> Vec<Fall> {
-    flight
-        .dropped
-        .iter()
-        .map(|b| fall(mission, b, rows))
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,11 +10,25 @@ use lv_core::flight::{Flight, FlightEvent, FlightStatus, RowState, TrajectoryRow
 use lv_core::frames::total_angle_of_attack_rad;
 use lv_core::guidance::GuidancePhase;
 use lv_core::iip::{instantaneous_impact_point, Planet};
-use lv_core::impact::Fall;
+use lv_core::impact::{fall, Fall, FallRows};
 use lv_core::mission::{Mission, Target};
 use lv_core::vehicle::{StageNumber, G0_M_S2};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+
+/// The falls of everything `flight` dropped, in the order they left, keeping `rows` of
+/// each. Each fall is a flight of its own (Minotaur-I's four took about 4 ms in turn), so
+/// two or more are flown side by side on rayon's pool, which keeps their order; one needs
+/// no pool.
+pub fn falls(mission: &Mission, flight: &Flight, rows: FallRows) -> Vec<Fall> {
+    use rayon::prelude::*;
+    let fall_of = |body| fall(mission, body, rows);
+    if flight.dropped.len() < 2 {
+        flight.dropped.iter().map(fall_of).collect()
+    } else {
+        flight.dropped.par_iter().map(fall_of).collect()
+    }
+}
 
 /// Number of numeric columns of a trajectory row (all but `t_s`, `phase`, `stage`).
 pub const TRAJECTORY_NUMBERS: usize = 38;

@@ -7,7 +7,7 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::FlightOptions;
 use lv_core::impact::FallRows;
 use lv_core::params::Parameter;
-use lv_sens::flight_output::fly_writing_trajectory;
+use lv_sens::flight_output::{falls, fly_writing_trajectory};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -65,16 +65,7 @@ pub fn run(
     } else {
         FallRows::Ends
     };
-    // Each dropped body's fall is a flight of its own (Minotaur-I's four took 4 ms in
-    // turn): flown side by side, in the order they left (rayon keeps it); fewer than two
-    // need no thread pool.
-    let fall_of = |b| lv_core::impact::fall(&mission, b, fall_rows);
-    let falls: Vec<_> = if flight.dropped.len() < 2 {
-        flight.dropped.iter().map(fall_of).collect()
-    } else {
-        use rayon::prelude::*;
-        flight.dropped.par_iter().map(fall_of).collect()
-    };
+    let falls = falls(&mission, &flight, fall_rows);
     write_atomically(&out_dir.join("impacts.csv"), |w| {
         Ok(write_impacts(w, &falls)?)
     })?;
