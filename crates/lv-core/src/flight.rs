@@ -319,7 +319,7 @@ impl TrajectoryRow {
             diagnostics: d,
         } = r;
         let c_ned = d.dcm_ned_from_ecef;
-        let v_inertial_ecef = s.v_ecef + mission.earth_rotation.omega_ecef().cross(&s.r_ecef);
+        let v_inertial_ecef = mission.earth_rotation.v_inertial_ecef(&s.r_ecef, &s.v_ecef);
         let v_ned = c_ned * s.v_ecef;
         // C_body_ned = C_body_ecef · C_ned_ecefᵀ (no quaternion of the NED frame).
         let c_body_ned = dcm_from_quat(&d.q_body_from_ecef) * c_ned.transpose();
@@ -950,8 +950,8 @@ impl<'m> Simulation<'m> {
     /// potential), J/kg, at `x` with altitude `alt_m`: what guided cutoff watches.
     fn mechanical_energy_j_kg(&self, x: &StateVector, alt_m: f64) -> f64 {
         let r = Vector3::new(x[0], x[1], x[2]);
-        let v_inertial =
-            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        let v_ecef = Vector3::new(x[3], x[4], x[5]);
+        let v_inertial = self.mission.earth_rotation.v_inertial_ecef(&r, &v_ecef);
         0.5 * v_inertial.norm_squared() + self.mission.gravity.potential_j_kg(&r, alt_m)
     }
 
@@ -1058,8 +1058,8 @@ impl<'m> Simulation<'m> {
     /// [`crate::orbit::time_since_apoapsis_s`]).
     fn apogee_timing(&self, x: &StateVector) -> Option<(f64, f64)> {
         let r = Vector3::new(x[0], x[1], x[2]);
-        let v_inertial =
-            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        let v_ecef = Vector3::new(x[3], x[4], x[5]);
+        let v_inertial = self.mission.earth_rotation.v_inertial_ecef(&r, &v_ecef);
         crate::orbit::time_since_apoapsis_s(&r, &v_inertial, self.mu_m3_s2())
     }
 
@@ -1086,8 +1086,8 @@ impl<'m> Simulation<'m> {
     /// A cutoff condition's function: negative until it is reached.
     fn cutoff_value(&self, c: CutoffCondition, x: &StateVector) -> f64 {
         let r = Vector3::new(x[0], x[1], x[2]);
-        let v_inertial =
-            Vector3::new(x[3], x[4], x[5]) + self.mission.earth_rotation.omega_ecef().cross(&r);
+        let v_ecef = Vector3::new(x[3], x[4], x[5]);
+        let v_inertial = self.mission.earth_rotation.v_inertial_ecef(&r, &v_ecef);
         let mu = self.mu_m3_s2();
         let energy = 0.5 * v_inertial.norm_squared() - mu / r.norm();
         // h² and e from the angular momentum: e² = 1 + 2 E h²/μ².
@@ -2222,11 +2222,6 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    /// Inertial velocity expressed in ECEF axes, v + ω × r, m/s.
-    fn v_inertial_ecef(&self, s: &RigidBodyState) -> Vector3 {
-        s.v_ecef + self.mission.earth_rotation.omega_ecef().cross(&s.r_ecef)
-    }
-
     /// A row from diagnostics already computed at the current state.
     fn row_with(&self, d: Diagnostics) -> RowState {
         self.row_at(self.t_s, &self.x, d)
@@ -2290,12 +2285,14 @@ impl<'m> Simulation<'m> {
     /// after every event at this time has been applied).
     fn record_event(&mut self, kind: EventKind) {
         let s = RigidBodyState::unpack(&self.x);
+        let earth = &self.mission.earth_rotation;
+        let v_inertial_ecef = earth.v_inertial_ecef(&s.r_ecef, &s.v_ecef);
         self.events.push(FlightEvent {
             kind,
             t_s: self.t_s,
             alt_geodetic_m: self.mission.shape.ecef_to_geodetic(&s.r_ecef).alt_m,
             v_rel_mps: s.v_ecef.norm(),
-            v_inertial_mps: self.v_inertial_ecef(&s).norm(),
+            v_inertial_mps: v_inertial_ecef.norm(),
         });
     }
 

@@ -454,7 +454,7 @@ impl Guidance {
         let _ = t_s;
         // Geocentric local frame and inertial velocity, both in ECEF axes (a heading is the
         // same in ECI and ECEF: the frames differ by a rotation about z).
-        let v_i = v_ecef + self.earth.omega_ecef().cross(r_ecef);
+        let v_i = self.earth.v_inertial_ecef(r_ecef, v_ecef);
         // up = r/|r|, east = ẑ × up normalized = (−y, x, 0)/p with p the distance from the
         // polar axis, and cos(latitude) = p/|r|: two independent roots, not three chained.
         let p2 = r_ecef.x * r_ecef.x + r_ecef.y * r_ecef.y;

@@ -95,11 +95,17 @@ impl EarthRotation {
         r3(-self.angle_rad(t_s))
     }
 
+    /// Inertial velocity in ECEF axes, `v_ecef + ω × r_ecef`, m/s, of a body at `r_ecef` (m)
+    /// moving at `v_ecef` (m/s) relative to the Earth.
+    pub fn v_inertial_ecef(&self, r_ecef: &Vector3, v_ecef: &Vector3) -> Vector3 {
+        v_ecef + self.omega_ecef().cross(r_ecef)
+    }
+
     /// ECEF position and Earth-relative velocity → ECI position and inertial velocity:
     /// `v_eci = C (v_ecef + ω × r_ecef)`.
     pub fn ecef_to_eci(&self, t_s: f64, r_ecef: &Vector3, v_ecef: &Vector3) -> (Vector3, Vector3) {
         let c = self.dcm_eci_from_ecef(t_s);
-        (c * r_ecef, c * (v_ecef + self.omega_ecef().cross(r_ecef)))
+        (c * r_ecef, c * self.v_inertial_ecef(r_ecef, v_ecef))
     }
 
     /// ECI position and inertial velocity → ECEF position and Earth-relative velocity.
