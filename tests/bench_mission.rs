@@ -74,6 +74,37 @@ fn the_bench_mission_flies_as_the_sample_describes() {
     assert!(f.dropped.is_empty());
 }
 
+/// Two thirds of its steps end above the air, where a step's checks skip the angles and
+/// the Mach number: no row may be made from such an end.
+#[test]
+fn every_row_above_the_air_has_its_angles_and_mach_number() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/bench/one_stage_1000s.toml");
+    let m = Mission::from_file(&path).unwrap();
+    let f = fly(&m, FlightOptions { dof: Dof::Three });
+    let above = f
+        .rows
+        .iter()
+        .filter(|r| r.diagnostics.qbar_pa <= 1e-3)
+        .count();
+    assert!(above > f.rows.len() / 2, "{above} of {} rows", f.rows.len());
+    for r in &f.rows {
+        let d = &r.diagnostics;
+        assert!(d.row_ready, "t = {} s", r.t_s);
+        let quantities = [
+            d.mach,
+            d.alpha_rad,
+            d.beta_rad,
+            d.q_body_from_ecef.w,
+            r.euler_ned.pitch_rad,
+        ];
+        assert!(
+            quantities.iter().all(|v| v.is_finite()),
+            "t = {} s: {quantities:?}",
+            r.t_s
+        );
+    }
+}
+
 #[test]
 fn power_off_aero_without_the_power_on_aero_is_refused_by_its_key() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("missions/bench/one_stage_1000s.toml");

@@ -168,6 +168,12 @@ pub struct PhaseContext<'a> {
     /// [`ActuatorModes::CLAMPED`] unless the caller locates their switches (as a flight
     /// does).
     pub actuators: ActuatorModes,
+    /// Whether [`derivative`]'s diagnostics must hold everything a trajectory row reads
+    /// (true unless the caller clears it). Cleared, a point mass that nothing steers above
+    /// the air (q̄ ≤ 1 mPa, no aerodynamic force) gets only what its rate computes: its
+    /// attitude, angles and Mach number are left out ([`Diagnostics::row_ready`]). A flight
+    /// clears it for a step's end that no row and no navigation reads.
+    pub row_quantities: bool,
 }
 
 /// A booster group's state in a phase.
@@ -231,6 +237,7 @@ impl<'a> PhaseContext<'a> {
             boosters,
             restart: None,
             actuators: ActuatorModes::CLAMPED,
+            row_quantities: true,
         }
     }
 }
@@ -253,12 +260,12 @@ impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
     /// [`derivative`] without building its [`Diagnostics`] (the equations inlined, so that
     /// what only the diagnostics need is not computed and nothing is copied out).
     ///
-    /// A point mass that nothing steers takes a shorter way, [`unsteered_rate`].
+    /// A point mass that nothing steers takes a shorter way, [`unsteered_point`].
     fn rate(&self, t_s: f64, y: &StateVector) -> Result<StateVector, FlightError> {
         let r_ecef: Vector3 = y.fixed_rows::<3>(0).into_owned();
         let geodetic = self.mission.shape.altitude_and_ned(&r_ecef);
-        if let Some(dx) = unsteered_rate(self, t_s, y, &geodetic)? {
-            return Ok(dx);
+        if let Some(p) = unsteered_point(self, t_s, y, &geodetic)? {
+            return Ok(p.dx);
         }
         match evaluate::<false>(self, t_s, y, geodetic) {
             Ok((dx, _)) => Ok(dx),
@@ -324,6 +331,11 @@ pub struct Diagnostics {
     /// The actuator deflections and rates the autopilot demands, before their limits
     /// (6DOF).
     pub actuator_demand: ActuatorDemand,
+    /// Whether everything a trajectory row reads is here. False only where the context
+    /// did not ask for it ([`PhaseContext::row_quantities`]) and a point mass that nothing
+    /// steers was above the air: `mach`, `alpha_rad`, `beta_rad` and `q_body_from_ecef` are
+    /// then NaN, and every other quantity has the bits the full evaluation gives it.
+    pub row_ready: bool,
 }
 
 /// The ignition times known before flight, one per stage: each clock ignition's time, s,
@@ -511,7 +523,52 @@ pub fn derivative(
     x: &StateVector,
 ) -> Result<(StateVector, Diagnostics), FlightError> {
     let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
-    evaluate::<true>(ctx, t_s, x, ctx.mission.shape.altitude_and_ned(&r_ecef))
+    let geodetic = ctx.mission.shape.altitude_and_ned(&r_ecef);
+    if !ctx.row_quantities {
+        if let Some(p) = unsteered_point(ctx, t_s, x, &geodetic)? {
+            if p.qbar_pa <= 1e-3 {
+                return Ok(above_the_air(p, geodetic));
+            }
+        }
+    }
+    evaluate::<true>(ctx, t_s, x, geodetic)
+}
+
+/// The diagnostics of a point mass that nothing steers above the air (no aerodynamic
+/// force) from its rate's quantities alone: [`evaluate`]'s bits, without the attitude, the
+/// angles and the Mach number (NaN, `row_ready` false), which no step's check reads there.
+fn above_the_air(
+    p: UnsteeredPoint,
+    (alt_geodetic_m, c_ned_ecef): (f64, Matrix3),
+) -> (StateVector, Diagnostics) {
+    let thrust_n = 0.0;
+    // Evaluate's sum of a zero aerodynamic force and the thrust along the axis, the same
+    // signs of zero.
+    let f_thrust_body = Vector3::new(thrust_n, thrust_n * -0.0, thrust_n * 0.0);
+    let unknown = f64::NAN;
+    let diagnostics = Diagnostics {
+        alt_geodetic_m,
+        dcm_ned_from_ecef: c_ned_ecef,
+        wind_ned_mps: p.wind_ned_mps,
+        airspeed_mps: p.airspeed_mps,
+        mach: unknown,
+        qbar_pa: p.qbar_pa,
+        alpha_rad: unknown,
+        beta_rad: unknown,
+        thrust_n,
+        mass: p.mass,
+        specific_force_body: (Vector3::zeros() + f_thrust_body) / p.mass.mass_kg,
+        q_body_from_ecef: Quaternion::new_unchecked(nalgebra::Quaternion::new(
+            unknown, unknown, unknown, unknown,
+        )),
+        tvc_rad: [0.0, 0.0],
+        fin_rad: [0.0; 3],
+        aero_outside_table: false,
+        thrust_minus_weight_n: thrust_n - p.mass.mass_kg * p.g_ecef.norm(),
+        actuator_demand: ActuatorDemand::NONE,
+        row_ready: false,
+    };
+    (p.dx, diagnostics)
 }
 
 /// Whether anything may thrust in the phase: the active stage before its burnout event,
@@ -565,17 +622,30 @@ fn ecef_acceleration(
     a_nongrav_ecef + g - omega_e.cross(&omega_e.cross(r_ecef)) - 2.0 * omega_e.cross(v_ecef)
 }
 
+/// A point mass that nothing steers ([`unsteered`]): its rate and what was computed on
+/// the way.
+struct UnsteeredPoint {
+    dx: StateVector,
+    /// The air-relative speed, m/s, and dynamic pressure, Pa.
+    airspeed_mps: f64,
+    qbar_pa: f64,
+    wind_ned_mps: Vector3,
+    mass: MassProperties,
+    /// Gravity, ECEF, m/s².
+    g_ecef: Vector3,
+}
+
 /// The rate of a point mass that nothing steers ([`unsteered`]), without the attitude
 /// command, the body axes or any air data but the density: the same bits as
 /// [`evaluate`]'s. `None` where it needs an attitude (a coefficient table in the air) or
 /// the state is not such a point mass: the full equations then.
 #[inline(always)]
-fn unsteered_rate(
+fn unsteered_point(
     ctx: &PhaseContext,
     t_s: f64,
     x: &StateVector,
     (alt_geodetic_m, c_ned_ecef): &(f64, Matrix3),
-) -> Result<Option<StateVector>, FlightError> {
+) -> Result<Option<UnsteeredPoint>, FlightError> {
     if !unsteered(ctx) {
         return Ok(None);
     }
@@ -586,18 +656,21 @@ fn unsteered_rate(
         .atmosphere
         .density_kg_m3(*alt_geodetic_m)
         .map_err(|e| FlightError::Environment { t_s, source: e })?;
-    let v_air_ecef = if m.wind.is_calm() {
-        v_ecef
+    let (wind_ned_mps, v_air_ecef) = if m.wind.is_calm() {
+        (Vector3::zeros(), v_ecef)
     } else {
-        v_ecef - c_ned_ecef.tr_mul(&m.wind.velocity_ned_mps(*alt_geodetic_m))
+        let w = m.wind.velocity_ned_mps(*alt_geodetic_m);
+        (w, v_ecef - c_ned_ecef.tr_mul(&w))
     };
-    let qbar_pa = dynamic_pressure_pa(density, v_air_ecef.norm());
+    let airspeed_mps = v_air_ecef.norm();
+    let qbar_pa = dynamic_pressure_pa(density, airspeed_mps);
     let aero = m.vehicle.stages[ctx.bottom_stage].aero_at(0.0);
-    let mass_kg = stack_mass(ctx, t_s).mass_kg;
-    let Some(a_nongrav) = unsteered_acceleration_ecef(aero, qbar_pa, &v_air_ecef, mass_kg) else {
+    let mass = stack_mass(ctx, t_s);
+    let Some(a_nongrav) = unsteered_acceleration_ecef(aero, qbar_pa, &v_air_ecef, mass.mass_kg)
+    else {
         return Ok(None);
     };
-    let g = m
+    let g_ecef = m
         .gravity
         .acceleration_ecef(&r_ecef, &c_ned_ecef.row(2).transpose())
         .map_err(|e| FlightError::Environment { t_s, source: e })?;
@@ -605,9 +678,16 @@ fn unsteered_rate(
     let mut dx = StateVector::zeros();
     dx.fixed_rows_mut::<3>(0).copy_from(&v_ecef);
     dx.fixed_rows_mut::<3>(3).copy_from(&ecef_acceleration(
-        &a_nongrav, &g, &omega_e, &r_ecef, &v_ecef,
+        &a_nongrav, &g_ecef, &omega_e, &r_ecef, &v_ecef,
     ));
-    Ok(Some(dx))
+    Ok(Some(UnsteeredPoint {
+        dx,
+        airspeed_mps,
+        qbar_pa,
+        wind_ned_mps,
+        mass,
+        g_ecef,
+    }))
 }
 
 /// The equations of motion, inlined into [`derivative`] and into the integrator's
@@ -700,7 +780,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
     };
     let v_air_body = c_body_ecef * v_air_ecef;
     // A point mass that nothing steers: its drag from the ECEF air velocity, as
-    // [`unsteered_rate`] has it (the same bits); its attitude is the diagnostics' alone.
+    // [`unsteered_point`] has it (the same bits); its attitude is the diagnostics' alone.
     let unsteered_drag = if unsteered(ctx) {
         let speed = v_air_ecef.norm();
         let qbar_pa = dynamic_pressure_pa(air.density_kg_m3, speed);
@@ -788,6 +868,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
         aero_outside_table: outside_table && qbar_pa > 1.0,
         thrust_minus_weight_n: thrust_n - weight_n,
         actuator_demand: ActuatorDemand::NONE,
+        row_ready: true,
     };
     let mut dx = StateVector::zeros();
     if ctx.on_pad {
@@ -914,6 +995,80 @@ fn evaluate<const DIAGNOSTICS: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Minotaur-I's first stage burnt out and still attached, in 3DOF at `alt_m` moving
+    /// horizontally at 7.6 km/s: the derivative with and without the row quantities.
+    fn coasting_derivatives(
+        alt_m: f64,
+    ) -> ((StateVector, Diagnostics), (StateVector, Diagnostics)) {
+        let m = Mission::default_mission().unwrap();
+        let guidance = Guidance::new(&m);
+        let mode = GuidanceMode::GravityTurn;
+        let ignition_s = clock_ignition_s(&m);
+        let shutdown_s = vec![f64::INFINITY; ignition_s.len()];
+        let mut ctx = PhaseContext::new(
+            &m,
+            &guidance,
+            &mode,
+            Dof::Three,
+            0,
+            Some(0),
+            true,
+            false,
+            &ignition_s,
+            &shutdown_s,
+            &[],
+        );
+        ctx.active_burning = false;
+        let r_ecef = crate::frames::geodetic_to_ecef(&crate::frames::Geodetic::from_degrees(
+            34.6, -120.6, alt_m,
+        ));
+        let v_ecef = Vector3::z().cross(&r_ecef).normalize() * 7600.0;
+        let mut x = StateVector::zeros();
+        x.fixed_rows_mut::<3>(0).copy_from(&r_ecef);
+        x.fixed_rows_mut::<3>(3).copy_from(&v_ecef);
+        x[6] = 1.0;
+        let t_s = 200.0;
+        let full = derivative(&ctx, t_s, &x).unwrap();
+        let checks_only = PhaseContext {
+            row_quantities: false,
+            ..ctx.clone()
+        };
+        (full, derivative(&checks_only, t_s, &x).unwrap())
+    }
+
+    #[test]
+    fn above_the_air_a_steps_checks_get_the_full_evaluations_bits() {
+        let ((dx, full), (dx_checks, checks)) = coasting_derivatives(400_000.0);
+        assert!(full.row_ready && !checks.row_ready);
+        assert!(full.qbar_pa <= 1e-3 && full.mach.is_finite());
+        assert_eq!(dx.map(f64::to_bits), dx_checks.map(f64::to_bits));
+        // Only the row quantities are left out (NaN); everything else is the same.
+        assert!(checks.mach.is_nan() && checks.alpha_rad.is_nan() && checks.beta_rad.is_nan());
+        assert!(checks.q_body_from_ecef.w.is_nan());
+        let completed = Diagnostics {
+            mach: full.mach,
+            alpha_rad: full.alpha_rad,
+            beta_rad: full.beta_rad,
+            q_body_from_ecef: full.q_body_from_ecef,
+            row_ready: true,
+            ..checks
+        };
+        assert_eq!(completed, full);
+        assert_eq!(
+            completed.specific_force_body.map(f64::to_bits),
+            full.specific_force_body.map(f64::to_bits)
+        );
+    }
+
+    #[test]
+    fn in_the_air_a_steps_checks_get_every_quantity() {
+        let ((dx, full), (dx_checks, checks)) = coasting_derivatives(60_000.0);
+        assert!(full.qbar_pa > 1e-3);
+        assert_eq!(dx, dx_checks);
+        assert_eq!(checks, full);
+        assert!(checks.row_ready);
+    }
 
     #[test]
     fn jet_damping_opposes_every_rotation_and_scales_with_the_lever_squared() {

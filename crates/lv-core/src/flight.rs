@@ -858,6 +858,7 @@ impl<'m> Simulation<'m> {
             boosters: &self.boosters,
             restart: self.restart_burn,
             actuators: self.actuators,
+            row_quantities: true,
         }
     }
 
@@ -1150,17 +1151,17 @@ impl<'m> Simulation<'m> {
         // differ.
         let due_at_start = self.take_due();
         if !due_at_start.is_empty() {
-            let before = self.row_with(current.aux);
+            let before = self.row_with(current.aux)?;
             for s in due_at_start {
                 self.apply_scheduled(s);
             }
             self.refresh_fixed_mass();
             current = Point::at(&self.context(), self.t_s, self.x)?;
-            if before != self.row_with(current.aux) {
+            if before != self.row_with(current.aux)? {
                 self.add_row(before);
             }
         }
-        let first = self.row_with(current.aux);
+        let first = self.row_with(current.aux)?;
         self.add_row(first);
         outputs_done += 1;
         let mut next_output = outputs_done as f64 * interval;
@@ -1232,11 +1233,21 @@ impl<'m> Simulation<'m> {
             };
             let mut next_adaptive_h = if adaptive { h_nominal } else { self.adaptive_h };
             let mut above_tolerance = false;
+            // A step's end short of every boundary makes no row (unless an event or an
+            // output time falls on it by chance: `row_at` derives it again), and with no
+            // navigation only the step's checks read it. Above the air those need no angle
+            // once the largest q̄·α_t so far exceeds what q̄ ≤ 1 mPa could give.
+            let step_ctx = PhaseContext {
+                row_quantities: lands_on.is_some()
+                    || self.navigation.is_some()
+                    || self.max_qalpha.0 < std::f64::consts::PI * 1e-3,
+                ..ctx.clone()
+            };
             let step = match method {
-                IntegratorMethod::Rk4 => step_fixed(&ctx, Method::Rk4, &current, h)?,
+                IntegratorMethod::Rk4 => step_fixed(&step_ctx, Method::Rk4, &current, h)?,
                 IntegratorMethod::Adaptive => {
                     let AdaptiveStep { step, report } = step_adaptive(
-                        &ctx,
+                        &step_ctx,
                         Method::DormandPrince54,
                         &current,
                         h,
@@ -1326,7 +1337,7 @@ impl<'m> Simulation<'m> {
             };
             for p in inside.drain(..) {
                 self.track_extremes(p.t_s, &p.aux, None);
-                let row = self.row_at(p.t_s, &p.y, p.aux);
+                let row = self.row_at(p.t_s, &p.y, p.aux)?;
                 self.add_row(row);
             }
             self.adaptive_h = next_adaptive_h;
@@ -1345,13 +1356,13 @@ impl<'m> Simulation<'m> {
             let due = self.take_due();
             if fired.is_none() && due.is_empty() {
                 if output_due {
-                    let row = self.row_with(end.aux);
+                    let row = self.row_with(end.aux)?;
                     self.add_row(row);
                 }
                 current = end;
             } else {
                 // The state arriving, under the configuration before the events.
-                let arriving = self.row_with(end.aux);
+                let arriving = self.row_with(end.aux)?;
                 let events_before = self.events.len();
                 if let Some(c) = fired {
                     self.apply_condition(c);
@@ -1369,7 +1380,7 @@ impl<'m> Simulation<'m> {
                 // An event time gets the row just after its events, preceded by the
                 // arriving row where the two differ (a step in mass or thrust).
                 if self.events.len() > events_before || output_due {
-                    let after = self.row_with(current.aux);
+                    let after = self.row_with(current.aux)?;
                     if arriving != after {
                         self.add_row(arriving);
                     }
@@ -2223,19 +2234,26 @@ impl<'m> Simulation<'m> {
     }
 
     /// A row from diagnostics already computed at the current state.
-    fn row_with(&self, d: Diagnostics) -> RowState {
+    fn row_with(&self, d: Diagnostics) -> Result<RowState, FlightError> {
         self.row_at(self.t_s, &self.x, d)
     }
 
-    /// The row of state `x` at `t_s` (s) within the current step, with its diagnostics.
-    fn row_at(&self, t_s: f64, x: &StateVector, d: Diagnostics) -> RowState {
-        RowState {
+    /// The row of state `x` at `t_s` (s) within the current step, with its diagnostics
+    /// (derived again, the same bits, where they were computed for a step's checks alone:
+    /// [`Diagnostics::row_ready`]).
+    fn row_at(&self, t_s: f64, x: &StateVector, d: Diagnostics) -> Result<RowState, FlightError> {
+        let diagnostics = if d.row_ready {
+            d
+        } else {
+            crate::dynamics::derivative(&self.context(), t_s, x)?.1
+        };
+        Ok(RowState {
             t_s,
             phase: self.mode.phase(),
             stage: StageNumber::of_index(self.bottom),
             state: RigidBodyState::unpack(x),
-            diagnostics: d,
-        }
+            diagnostics,
+        })
     }
 
     /// Records a body leaving now with mass `mass_kg`, its size and drag.
