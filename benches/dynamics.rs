@@ -3,7 +3,8 @@
 //! the stage-1 burn (t = 40 s: thrust, drag, TVC and autopilot all active); and in 3DOF on
 //! the one-stage bench mission (missions/bench/one_stage_1000s.toml, the work of issue 17's
 //! RK4 0.01 s comparison) in its burn (t = 60 s) and its ballistic coast (t = 500 s, 88 % of
-//! its flight).
+//! its flight), where a step's end above the air is also benched as the flight evaluates
+//! it (`_step_end`: only what the step's checks read).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use lv_core::dynamics::{clock_ignition_s, derivative, Dof, PhaseContext};
@@ -136,6 +137,18 @@ fn one_stage(g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>
                     .unwrap()
             })
         });
+        // A step's end that only the step's checks read (above the air in the coast).
+        let checks_only = PhaseContext {
+            row_quantities: false,
+            ..ctx.clone()
+        };
+        if !derivative(&checks_only, row.t_s, &x).unwrap().1.row_ready {
+            g.bench_function(format!("{name}_step_end"), |b| {
+                b.iter(|| {
+                    derivative(black_box(&checks_only), black_box(row.t_s), black_box(&x)).unwrap()
+                })
+            });
+        }
     }
 }
 
