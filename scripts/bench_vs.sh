@@ -7,10 +7,13 @@
 #    (REV flies this tree's file when it reads it, else its own copy of the file: the same
 #    flight as that revision wrote it);
 # 2. the criterion benches named (default: environment flight sweep; `none`: no benches),
-#    each run on REV and then on this tree, twice, alternating.
+#    each run on REV and then on this tree, in PASSES alternating passes (default 2).
 # It prints, per item, each side's median and the median of the pairwise ratios REV / this
-# (above 1: this tree is faster). Timing noise on a shared machine is large: read the
-# ratios, not single runs, and never put these numbers in a test.
+# (above 1: this tree is faster); for the benches also each side's fastest pass. Timing
+# noise on a shared machine is large: read the ratios, not single runs, and never put these
+# numbers in a test. On a noisy machine many short passes beat two long ones, e.g.
+#   BENCH_VS_PASSES=12 BENCH_VS_MEASURE_S=1.5 bash scripts/bench_vs.sh REV 21 flight
+# (BENCH_VS_MEASURE_S: criterion's measurement time per bench, s, with a 0.5 s warm-up).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -73,31 +76,47 @@ for case in sys.argv[6:]:
 EOF
 
 [ "${benches[*]}" != none ] || exit 0
-# Criterion: each side saves its own baseline; medians read from estimates.json.
+passes=${BENCH_VS_PASSES:-2}
+timing=()
+[ -z "${BENCH_VS_MEASURE_S:-}" ] || timing=(--warm-up-time 0.5 --measurement-time "$BENCH_VS_MEASURE_S")
+# Criterion: each side saves one baseline per pass (vs1, vs2, ...); medians read from
+# estimates.json. Old baselines of more passes are cleared first.
+rm -rf "$wt"/target/criterion/*/*/vs[0-9]* "$target_here"/criterion/*/*/vs[0-9]*
+rm -rf "$wt"/target/criterion/*/vs[0-9]* "$target_here"/criterion/*/vs[0-9]*
 for bench in "${benches[@]}"; do
-    for pass in 1 2; do
+    for pass in $(seq 1 "$passes"); do
         (cd "$wt" && CARGO_TARGET_DIR="$wt/target" cargo bench --quiet --bench "$bench" -- \
-            --save-baseline "vs$pass" >/dev/null 2>&1) || echo "$short has no bench $bench" >&2
-        cargo bench --quiet --bench "$bench" -- --save-baseline "vs$pass" >/dev/null 2>&1
+            "${timing[@]}" --save-baseline "vs$pass" >/dev/null 2>&1) ||
+            echo "$short has no bench $bench" >&2
+        cargo bench --quiet --bench "$bench" -- "${timing[@]}" --save-baseline "vs$pass" \
+            >/dev/null 2>&1
     done
 done
-python3 - "$wt/target/criterion" "$target_here/criterion" "$short" "${benches[@]}" <<'EOF'
+python3 - "$wt/target/criterion" "$target_here/criterion" "$short" "$passes" <<'EOF'
 import json, pathlib, statistics, sys
 rev_dir, here_dir, short = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), sys.argv[3]
+passes = int(sys.argv[4])
 def medians(root):
+    """Per bench, its median of each pass, by pass number."""
     out = {}
-    for f in root.glob("**/vs[12]/estimates.json"):
+    for f in root.glob("**/vs*/estimates.json"):
         name = str(f.parent.parent.relative_to(root))
-        out.setdefault(name, []).append(json.loads(f.read_text())["median"]["point_estimate"])
+        median = json.loads(f.read_text())["median"]["point_estimate"]
+        out.setdefault(name, {})[f.parent.name] = median
     return out
 a, b = medians(rev_dir), medians(here_dir)
-print(f"\ncriterion medians, 2 passes each ({short} vs this tree)")
-print(f"{'bench':<44} {short:>12} {'this':>12} {'ratio':>8}")
+print(f"\ncriterion medians, {passes} alternating passes each ({short} vs this tree)")
+print(f"{'bench':<44} {short:>12} {'this':>12} {'ratio':>8} {'fastest':>23}")
 def shown(ns):
     return f"{ns / 1e6:.3f} ms" if ns >= 1e5 else f"{ns:.1f} ns"
 for name in sorted(set(a) & set(b)):
-    ra, rb = statistics.median(a[name]), statistics.median(b[name])
-    print(f"{name:<44} {shown(ra):>12} {shown(rb):>12} {ra / rb:>8.2f}")
+    pairs = sorted(set(a[name]) & set(b[name]))
+    ra = [a[name][p] for p in pairs]
+    rb = [b[name][p] for p in pairs]
+    ratio = statistics.median(x / y for x, y in zip(ra, rb))
+    fastest = f"{shown(min(ra))} / {shown(min(rb))}"
+    print(f"{name:<44} {shown(statistics.median(ra)):>12} {shown(statistics.median(rb)):>12} "
+          f"{ratio:>8.3f} {fastest:>23}")
 for name in sorted(set(b) - set(a)):
-    print(f"{name:<44} {'-':>12} {shown(statistics.median(b[name])):>12}")
+    print(f"{name:<44} {'-':>12} {shown(statistics.median(b[name].values())):>12}")
 EOF
