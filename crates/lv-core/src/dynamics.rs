@@ -526,7 +526,7 @@ pub fn derivative(
     let geodetic = ctx.mission.shape.altitude_and_ned(&r_ecef);
     if !ctx.row_quantities {
         if let Some(p) = unsteered_point(ctx, t_s, x, &geodetic)? {
-            if p.qbar_pa <= 1e-3 {
+            if p.qbar_pa <= AIR_QBAR_MIN_PA {
                 return Ok(above_the_air(p, geodetic));
             }
         }
@@ -587,6 +587,12 @@ fn unsteered(ctx: &PhaseContext) -> bool {
     ctx.dof == Dof::Three && !ctx.on_pad && !may_thrust(ctx)
 }
 
+/// Dynamic pressure below which a body is out of the air, Pa: its aerodynamic force and
+/// moment are taken as zero (under 10 mN on Minotaur-I, above about 400 km on an ascent) and
+/// no coefficient is looked up. A flight's step checks rely on it too
+/// ([`PhaseContext::row_quantities`]).
+pub const AIR_QBAR_MIN_PA: f64 = 1e-3;
+
 /// The non-gravitational acceleration of a point mass that nothing steers, ECEF, m/s²: its
 /// drag alone (along the air-relative velocity `v_air_ecef`, m/s, whatever the attitude;
 /// nothing below 1 mPa of dynamic pressure `qbar_pa`), for a body of `mass_kg`. `None`
@@ -598,7 +604,7 @@ fn unsteered_acceleration_ecef(
     mass_kg: f64,
 ) -> Option<Vector3> {
     match aero {
-        _ if qbar_pa <= 1e-3 => Some(Vector3::zeros()),
+        _ if qbar_pa <= AIR_QBAR_MIN_PA => Some(Vector3::zeros()),
         None => Some(Vector3::zeros()),
         // The drag's direction is the velocity's in any axes.
         Some(Aerodynamics::Drag(drag)) => {
@@ -800,14 +806,15 @@ fn evaluate<const DIAGNOSTICS: bool>(
     // fins in the air (not a drag-only body, or a coast above the air: their arc tangent
     // and arc sine are a tenth of such a rate).
     let angles_read = DIAGNOSTICS
-        || (qbar_pa > 1e-3 && (fins_flown || matches!(aero, Some(Aerodynamics::Table(_)))));
+        || (qbar_pa > AIR_QBAR_MIN_PA
+            && (fins_flown || matches!(aero, Some(Aerodynamics::Table(_)))));
     let (alpha_rad, beta_rad) = if speed > 1e-6 && angles_read {
         (angle_of_attack_rad(&v_air_body), sideslip_rad(&v_air_body))
     } else {
         (0.0, 0.0)
     };
     let (f_aero_body, m_aero_body, outside_table) = match aero {
-        Some(aero) if qbar_pa > 1e-3 => {
+        Some(aero) if qbar_pa > AIR_QBAR_MIN_PA => {
             let loads = aero.loads(mach, alpha_rad, beta_rad, qbar_pa, &v_air_body, &mass);
             (
                 loads.force_body_n,
@@ -821,7 +828,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
     // state's deflection; their derivatives looked up once for the loads and the autopilot.
     let fins = rigid
         .and(m.vehicle.stages[ctx.bottom_stage].fins.as_ref())
-        .filter(|_| qbar_pa > 1e-3)
+        .filter(|_| qbar_pa > AIR_QBAR_MIN_PA)
         .map(|f| (f, f.condition(mach, alpha_rad, beta_rad)));
     let fin_rad = rigid.map_or([0.0; 3], |s| s.fin_rad);
     let (f_aero_body, m_aero_body, outside_table) = match &fins {
@@ -910,7 +917,7 @@ fn evaluate<const DIAGNOSTICS: bool>(
         // Rotary damping, from the rates relative to the (Earth-fixed) air.
         if let Some(table) = aero
             .and_then(Aerodynamics::table)
-            .filter(|_| qbar_pa > 1e-3)
+            .filter(|_| qbar_pa > AIR_QBAR_MIN_PA)
         {
             moment += table.damping_moment(qbar_pa, speed, &w_rel);
         }
@@ -1041,7 +1048,7 @@ mod tests {
     fn above_the_air_a_steps_checks_get_the_full_evaluations_bits() {
         let ((dx, full), (dx_checks, checks)) = coasting_derivatives(400_000.0);
         assert!(full.row_ready && !checks.row_ready);
-        assert!(full.qbar_pa <= 1e-3 && full.mach.is_finite());
+        assert!(full.qbar_pa <= AIR_QBAR_MIN_PA && full.mach.is_finite());
         assert_eq!(dx.map(f64::to_bits), dx_checks.map(f64::to_bits));
         // Only the row quantities are left out (NaN); everything else is the same.
         assert!(checks.mach.is_nan() && checks.alpha_rad.is_nan() && checks.beta_rad.is_nan());
@@ -1064,7 +1071,7 @@ mod tests {
     #[test]
     fn in_the_air_a_steps_checks_get_every_quantity() {
         let ((dx, full), (dx_checks, checks)) = coasting_derivatives(60_000.0);
-        assert!(full.qbar_pa > 1e-3);
+        assert!(full.qbar_pa > AIR_QBAR_MIN_PA);
         assert_eq!(dx, dx_checks);
         assert_eq!(checks, full);
         assert!(checks.row_ready);

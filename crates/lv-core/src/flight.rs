@@ -1236,11 +1236,12 @@ impl<'m> Simulation<'m> {
             // A step's end short of every boundary makes no row (unless an event or an
             // output time falls on it by chance: `row_at` derives it again), and with no
             // navigation only the step's checks read it. Above the air those need no angle
-            // once the largest q̄·α_t so far exceeds what q̄ ≤ 1 mPa could give.
+            // once the largest q̄·α_t so far exceeds what an out-of-air q̄ could give.
+            let out_of_air_qalpha_max = std::f64::consts::PI * crate::dynamics::AIR_QBAR_MIN_PA;
             let step_ctx = PhaseContext {
                 row_quantities: lands_on.is_some()
                     || self.navigation.is_some()
-                    || self.max_qalpha.0 < std::f64::consts::PI * 1e-3,
+                    || self.max_qalpha.0 < out_of_air_qalpha_max,
                 ..ctx.clone()
             };
             let step = match method {
