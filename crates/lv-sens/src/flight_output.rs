@@ -356,19 +356,32 @@ const ROWS_PER_MESSAGE: usize = 32;
 /// emptied: a flight ahead of its writer waits for one rather than taking new memory.
 const LISTS_IN_TURN: usize = 4;
 
+/// What [`fly_writing_trajectory`] does with the rows once they are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WrittenRows {
+    /// The flight returned holds every row, as [`lv_core::flight::fly`]'s does.
+    Kept,
+    /// The flight returned holds none ([`Flight::rows`] empty; its events, status,
+    /// insertion and extremes are whole): for a caller that needs the file and not the
+    /// rows (`lvs run`). Keeping them is about 0.8 kB of new memory a row, which cost a
+    /// tenth of the bench mission's whole `lvs run`.
+    Dropped,
+}
+
 /// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: the flight hands
 /// its rows ([`lv_core::flight::fly_handing_rows`]) to a second thread, which completes
-/// them, turns them into text while the flight makes the next ones and keeps them, so
-/// that on two cores
-/// the text costs little more than its last rows. The file is the bytes
+/// them and turns them into text while the flight makes the next ones, so that on two
+/// cores the text costs little more than its last rows. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
 /// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
-/// panics leaves no file. Returns the flight, with all its rows whatever became of the
-/// file, and how the writing went.
+/// panics leaves no file. Returns the flight, with all its rows ([`WrittenRows::Kept`],
+/// whatever became of the file) or none ([`WrittenRows::Dropped`]), and how the writing
+/// went.
 pub fn fly_writing_trajectory(
     mission: &Mission,
     options: lv_core::flight::FlightOptions,
     path: &std::path::Path,
+    rows_after: WrittenRows,
 ) -> (Flight, std::io::Result<()>) {
     std::thread::scope(|scope| {
         // Made inside the scope, so that a panic of the flight drops the sender before the
@@ -376,9 +389,12 @@ pub fn fly_writing_trajectory(
         let (to_writer, from_flight) = std::sync::mpsc::channel::<RowsMessage>();
         let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<RowState>>();
         let writer = scope.spawn(move || {
-            let mut rows = Vec::with_capacity(lv_core::flight::expected_rows(mission));
+            let mut rows = match rows_after {
+                WrittenRows::Kept => Vec::with_capacity(lv_core::flight::expected_rows(mission)),
+                WrittenRows::Dropped => Vec::new(),
+            };
             let mut ended = false;
-            // The rows of a list made whole and kept (each passed to `write` first), the
+            // The rows of a list made whole (each passed to `write`) and kept if asked, the
             // list handed back.
             let keep = |mut list: Vec<RowState>,
                         rows: &mut Vec<TrajectoryRow>,
@@ -386,7 +402,9 @@ pub fn fly_writing_trajectory(
                 for r in list.drain(..) {
                     let row = TrajectoryRow::of_state(r, mission);
                     write(&row);
-                    rows.push(row);
+                    if rows_after == WrittenRows::Kept {
+                        rows.push(row);
+                    }
                 }
                 let _ = to_flight.send(list);
             };
@@ -850,13 +868,20 @@ mod tests {
         let path = dir.join("trajectory.csv");
         for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
             let options = FlightOptions { dof };
-            let (f, written) = fly_writing_trajectory(&m, options, &path);
+            let (f, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
             written.unwrap();
             let mut expected = Vec::new();
             write_trajectory(&mut expected, &f).unwrap();
             assert!(f.rows.len() > 3 * ROWS_PER_MESSAGE, "several hand-overs");
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(f == fly(&m, options), "{}", m.name);
+            // Without the rows: the same file, and the flight but its rows.
+            std::fs::remove_file(&path).unwrap();
+            let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
+            written.unwrap();
+            assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
+            assert!(g.rows.is_empty(), "{}", m.name);
+            assert!(g == Flight { rows: vec![], ..f }, "{}", m.name);
         }
         // Nothing else is left in the folder (no partial file).
         let names: Vec<_> = std::fs::read_dir(&dir)
@@ -873,9 +898,14 @@ mod tests {
         let path = std::env::temp_dir()
             .join(format!("lvs-no-such-folder-{}", std::process::id()))
             .join("trajectory.csv");
-        let (g, written) = fly_writing_trajectory(&m, FlightOptions { dof: Dof::Three }, &path);
+        let options = FlightOptions { dof: Dof::Three };
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
         assert!(written.is_err());
         assert!(g == f);
+        assert!(!path.exists());
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
+        assert!(written.is_err());
+        assert!(g == Flight { rows: vec![], ..f });
         assert!(!path.exists());
     }
 

@@ -7,7 +7,7 @@ use lv_core::dynamics::Dof;
 use lv_core::flight::FlightOptions;
 use lv_core::impact::FallRows;
 use lv_core::params::Parameter;
-use lv_sens::flight_output::{falls, fly_writing_trajectory};
+use lv_sens::flight_output::{falls, fly_writing_trajectory, WrittenRows};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -55,10 +55,15 @@ pub fn run(
     let mission = doc.build()?;
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
-    // The trajectory's text is written on a second thread while the flight goes on.
+    // The trajectory's text is written on a second thread while the flight goes on; what
+    // follows needs the flight's events and summary, not its rows.
     let trajectory_path = out_dir.join("trajectory.csv");
-    let (flight, written) =
-        fly_writing_trajectory(&mission, FlightOptions { dof }, &trajectory_path);
+    let (flight, written) = fly_writing_trajectory(
+        &mission,
+        FlightOptions { dof },
+        &trajectory_path,
+        WrittenRows::Dropped,
+    );
     written.with_context(|| format!("writing {}", trajectory_path.display()))?;
     let fall_rows = if fall_trajectories {
         FallRows::EveryInterval
