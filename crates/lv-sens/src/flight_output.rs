@@ -325,11 +325,23 @@ impl TrajectoryText {
         w: &mut W,
         r: &TrajectoryRow,
     ) -> std::io::Result<()> {
+        let numbers = trajectory_numbers(r, &self.planet);
+        self.row_with_numbers(w, r, &numbers)
+    }
+
+    /// Writes the line of `r` whose numeric cells ([`trajectory_numbers`] over this text's
+    /// planet) are `numbers`, computed beforehand (by another thread, say).
+    pub fn row_with_numbers<W: std::io::Write + ?Sized>(
+        &mut self,
+        w: &mut W,
+        r: &TrajectoryRow,
+        numbers: &[f64; TRAJECTORY_NUMBERS],
+    ) -> std::io::Result<()> {
         let line = &mut self.line;
         line.number(r.t_s);
         line.text(&r.phase.to_string());
         line.text(&r.stage.to_string());
-        for v in trajectory_numbers(r, &self.planet) {
+        for &v in numbers {
             line.number(v);
         }
         if self.has_fins {
@@ -341,9 +353,47 @@ impl TrajectoryText {
     }
 }
 
+/// A row handed from a flight to the thread writing it ([`fly_writing_trajectory`]): as
+/// the flight made it, or completed by the flight's own thread with its numeric cells (the
+/// impact point above all: most of a line's cost), which it does when it would otherwise
+/// wait for the writer. The lists are reused, so the larger variant is not boxed: a box
+/// would be an allocation a row.
+#[allow(clippy::large_enum_variant)]
+enum HandedRow {
+    Made(RowState),
+    Completed(TrajectoryRow, [f64; TRAJECTORY_NUMBERS]),
+}
+
+impl HandedRow {
+    /// The row completed, with its numeric cells over `planet`.
+    fn completed(
+        self,
+        mission: &Mission,
+        planet: &Planet,
+    ) -> (TrajectoryRow, [f64; TRAJECTORY_NUMBERS]) {
+        match self {
+            Self::Made(r) => {
+                let row = TrajectoryRow::of_state(r, mission);
+                let numbers = trajectory_numbers(&row, planet);
+                (row, numbers)
+            }
+            Self::Completed(row, numbers) => (row, numbers),
+        }
+    }
+
+    /// Completes a row the flight made; one already completed is left as it is.
+    fn complete(&mut self, mission: &Mission, planet: &Planet) {
+        if let Self::Made(r) = self {
+            let row = TrajectoryRow::of_state(r.clone(), mission);
+            let numbers = trajectory_numbers(&row, planet);
+            *self = Self::Completed(row, numbers);
+        }
+    }
+}
+
 /// Rows handed from a flight to the thread writing them ([`fly_writing_trajectory`]).
 enum RowsMessage {
-    Rows(Vec<RowState>),
+    Rows(Vec<HandedRow>),
     /// The flight ended: the file is complete.
     End,
 }
@@ -371,7 +421,10 @@ pub enum WrittenRows {
 /// Flies `mission` and writes its `trajectory.csv` at `path` as it flies: the flight hands
 /// its rows ([`lv_core::flight::fly_handing_rows`]) to a second thread, which completes
 /// them and turns them into text while the flight makes the next ones, so that on two
-/// cores the text costs little more than its last rows. The file is the bytes
+/// cores the text costs little more than its last rows. Where the flight is ahead of the
+/// writer (all its lists are with it), it completes the rows of the list in hand itself
+/// until one comes back, and the rows of its last list: the work is shared out as each
+/// thread has time, whatever the thread that completes a row the same bits. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
 /// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
 /// panics leaves no file. Returns the flight, with all its rows ([`WrittenRows::Kept`],
@@ -383,11 +436,33 @@ pub fn fly_writing_trajectory(
     path: &std::path::Path,
     rows_after: WrittenRows,
 ) -> (Flight, std::io::Result<()>) {
+    fly_writing_trajectory_sharing(mission, options, path, rows_after, Sharing::AsAhead)
+}
+
+/// How the flight's thread shares the completion of the rows with the writer
+/// ([`fly_writing_trajectory`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Sharing {
+    /// Where it is ahead of the writer.
+    AsAhead,
+    /// Every row (for the tests of the rows it completes).
+    #[cfg(test)]
+    Always,
+}
+
+fn fly_writing_trajectory_sharing(
+    mission: &Mission,
+    options: lv_core::flight::FlightOptions,
+    path: &std::path::Path,
+    rows_after: WrittenRows,
+    sharing: Sharing,
+) -> (Flight, std::io::Result<()>) {
+    let planet = Planet::of(mission);
     std::thread::scope(|scope| {
         // Made inside the scope, so that a panic of the flight drops the sender before the
         // scope waits for the writer: the writer then sees no end and keeps no file.
         let (to_writer, from_flight) = std::sync::mpsc::channel::<RowsMessage>();
-        let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<RowState>>();
+        let (to_flight, emptied) = std::sync::mpsc::channel::<Vec<HandedRow>>();
         let writer = scope.spawn(move || {
             let mut rows = match rows_after {
                 WrittenRows::Kept => Vec::with_capacity(lv_core::flight::expected_rows(mission)),
@@ -396,12 +471,12 @@ pub fn fly_writing_trajectory(
             let mut ended = false;
             // The rows of a list made whole (each passed to `write`) and kept if asked, the
             // list handed back.
-            let keep = |mut list: Vec<RowState>,
+            let keep = |mut list: Vec<HandedRow>,
                         rows: &mut Vec<TrajectoryRow>,
-                        write: &mut dyn FnMut(&TrajectoryRow)| {
+                        write: &mut dyn FnMut(&TrajectoryRow, &[f64; TRAJECTORY_NUMBERS])| {
                 for r in list.drain(..) {
-                    let row = TrajectoryRow::of_state(r, mission);
-                    write(&row);
+                    let (row, numbers) = r.completed(mission, &planet);
+                    write(&row, &numbers);
                     if rows_after == WrittenRows::Kept {
                         rows.push(row);
                     }
@@ -413,9 +488,9 @@ pub fn fly_writing_trajectory(
                 let mut failed = text.header(w).err();
                 for message in from_flight.iter() {
                     match message {
-                        RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r| {
+                        RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r, numbers| {
                             if failed.is_none() {
-                                failed = text.row(w, r).err();
+                                failed = text.row_with_numbers(w, r, numbers).err();
                             }
                         }),
                         RowsMessage::End => {
@@ -435,7 +510,7 @@ pub fn fly_writing_trajectory(
             // The rows the file did not take (it could not be made, or failed).
             while !ended {
                 match from_flight.recv() {
-                    Ok(RowsMessage::Rows(list)) => keep(list, &mut rows, &mut |_| {}),
+                    Ok(RowsMessage::Rows(list)) => keep(list, &mut rows, &mut |_, _| {}),
                     Ok(RowsMessage::End) | Err(_) => ended = true,
                 }
             }
@@ -444,14 +519,25 @@ pub fn fly_writing_trajectory(
         let mut lists_made = 1;
         let mut list = Vec::with_capacity(ROWS_PER_MESSAGE);
         let mut flight = lv_core::flight::fly_handing_rows(mission, options, &mut |r| {
-            list.push(r);
+            list.push(HandedRow::Made(r));
             if list.len() == ROWS_PER_MESSAGE {
-                let next = match emptied.try_recv() {
-                    Ok(l) => Some(l),
-                    Err(_) if lists_made < LISTS_IN_TURN => None,
-                    // All lists are with the writer: wait for one (none if it has stopped).
-                    Err(_) => emptied.recv().ok(),
-                };
+                let mut next = emptied.try_recv().ok();
+                if next.is_none() && (lists_made == LISTS_IN_TURN || sharing != Sharing::AsAhead) {
+                    // All lists are with the writer: complete this one's rows until one
+                    // comes back, then wait for one (none if the writer has stopped).
+                    for row in list.iter_mut() {
+                        if sharing == Sharing::AsAhead {
+                            next = emptied.try_recv().ok();
+                            if next.is_some() {
+                                break;
+                            }
+                        }
+                        row.complete(mission, &planet);
+                    }
+                    if next.is_none() && lists_made == LISTS_IN_TURN {
+                        next = emptied.recv().ok();
+                    }
+                }
                 let next = next.unwrap_or_else(|| {
                     lists_made += 1;
                     Vec::with_capacity(ROWS_PER_MESSAGE)
@@ -460,6 +546,10 @@ pub fn fly_writing_trajectory(
                 let _ = to_writer.send(RowsMessage::Rows(std::mem::replace(&mut list, next)));
             }
         });
+        // The flight has nothing left to do: it completes its last rows itself.
+        for row in list.iter_mut() {
+            row.complete(mission, &planet);
+        }
         let _ = to_writer.send(RowsMessage::Rows(list));
         let _ = to_writer.send(RowsMessage::End);
         match writer.join() {
@@ -881,6 +971,18 @@ mod tests {
             written.unwrap();
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(g.rows.is_empty(), "{}", m.name);
+            // Every row completed on the flight's thread: the same file and rows.
+            std::fs::remove_file(&path).unwrap();
+            let (h, written) = fly_writing_trajectory_sharing(
+                &m,
+                options,
+                &path,
+                WrittenRows::Kept,
+                Sharing::Always,
+            );
+            written.unwrap();
+            assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
+            assert!(h == f, "{}", m.name);
             assert!(g == Flight { rows: vec![], ..f }, "{}", m.name);
         }
         // Nothing else is left in the folder (no partial file).
