@@ -360,8 +360,22 @@ impl TrajectoryText {
 /// would be an allocation a row.
 #[allow(clippy::large_enum_variant)]
 enum HandedRow {
+    /// As the flight made it.
     Made(RowState),
+    /// Completed ([`completed_row`]).
     Completed(TrajectoryRow, [f64; TRAJECTORY_NUMBERS]),
+}
+
+/// The row of `r` flown in `mission` and its numeric cells over `planet`: all of its line
+/// but the formatting, the same bits on whichever thread.
+fn completed_row(
+    r: RowState,
+    mission: &Mission,
+    planet: &Planet,
+) -> (TrajectoryRow, [f64; TRAJECTORY_NUMBERS]) {
+    let row = TrajectoryRow::of_state(r, mission);
+    let numbers = trajectory_numbers(&row, planet);
+    (row, numbers)
 }
 
 impl HandedRow {
@@ -372,11 +386,7 @@ impl HandedRow {
         planet: &Planet,
     ) -> (TrajectoryRow, [f64; TRAJECTORY_NUMBERS]) {
         match self {
-            Self::Made(r) => {
-                let row = TrajectoryRow::of_state(r, mission);
-                let numbers = trajectory_numbers(&row, planet);
-                (row, numbers)
-            }
+            Self::Made(r) => completed_row(r, mission, planet),
             Self::Completed(row, numbers) => (row, numbers),
         }
     }
@@ -384,8 +394,7 @@ impl HandedRow {
     /// Completes a row the flight made; one already completed is left as it is.
     fn complete(&mut self, mission: &Mission, planet: &Planet) {
         if let Self::Made(r) = self {
-            let row = TrajectoryRow::of_state(r.clone(), mission);
-            let numbers = trajectory_numbers(&row, planet);
+            let (row, numbers) = completed_row(r.clone(), mission, planet);
             *self = Self::Completed(row, numbers);
         }
     }
