@@ -301,12 +301,6 @@ impl TrajectoryText {
         }
     }
 
-    /// The text of a flight of `mission` ([`Flight::planet`] and [`Flight::has_fins`] of
-    /// its flights).
-    pub fn of(mission: &Mission) -> Self {
-        Self::new(Planet::of(mission), mission.vehicle.has_fins())
-    }
-
     /// Writes the header line.
     pub fn header<W: std::io::Write + ?Sized>(&mut self, w: &mut W) -> std::io::Result<()> {
         let mut columns = trajectory_columns();
@@ -493,7 +487,8 @@ fn fly_writing_trajectory_sharing(
                 let _ = to_flight.send(list);
             };
             let written = crate::mission_file::write_atomically(path, |w| {
-                let mut text = TrajectoryText::of(mission);
+                // The numbers the flight completes and the text's are over one planet.
+                let mut text = TrajectoryText::new(planet, mission.vehicle.has_fins());
                 let mut failed = text.header(w).err();
                 for message in from_flight.iter() {
                     match message {
