@@ -16,21 +16,21 @@ import sys
 text = open("missions/minotaur1_sso.toml").read()
 clock = '''[[flight.steering]]
 start_s = 62.0
-law = { type = "pitch_program", time_s = [62.0, 130.0, 201.0], pitch_deg = [50.0731, 31.2447, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [62.0, 130.0, 201.0], pitch_deg = [50.0731, 31.2447, -7.102986767499593] }
 
 [[flight.steering]]
 start_s = 490.0
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }'''
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }'''
 # The same commands at the nominal's event times (62, 130, 201 s; stage 4 at 500.56 s),
 # keyed to the ignitions. Phase order keeps the targeting's key paths: the stage-3
 # program is phase 2, the stage-4 attitude phase 3, the stage-2 program phase 4.
 keyed = '''[[flight.steering]]
 start = { event = "ignition", stage = 3 }
-law = { type = "pitch_program", time_s = [0.0, 35.5, 71.0], pitch_deg = [31.2447, 12.06886421, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [0.0, 35.5, 71.0], pitch_deg = [31.2447, 12.06886421, -7.102986767499593] }
 
 [[flight.steering]]
 start = { event = "ignition", stage = 4 }
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }
 
 [[flight.steering]]
 start = { event = "ignition", stage = 2 }

@@ -10,32 +10,32 @@ use lv_core::mission::{FileSource, Mission, DEFAULT_MISSION_TOML};
 
 const CLOCK_STEERING: &str = r#"[[flight.steering]]
 start_s = 62.0
-law = { type = "pitch_program", time_s = [62.0, 130.0, 201.0], pitch_deg = [50.0731, 31.2447, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [62.0, 130.0, 201.0], pitch_deg = [50.0731, 31.2447, -7.102986767499593] }
 
 [[flight.steering]]
 start_s = 490.0
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }"#;
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }"#;
 
 /// The same steering keyed to events: from stage-2 ignition (62 s) with the program's
 /// times from there, and 289 s after stage-3 burnout (201 s).
 const KEYED_STEERING: &str = r#"[[flight.steering]]
 start = { event = "ignition", stage = 2 }
-law = { type = "pitch_program", time_s = [0.0, 68.0, 139.0], pitch_deg = [50.0731, 31.2447, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [0.0, 68.0, 139.0], pitch_deg = [50.0731, 31.2447, -7.102986767499593] }
 
 [[flight.steering]]
 start = { event = "burnout", stage = 3, offset_s = 289.0 }
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }"#;
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }"#;
 
 /// Each upper stage on its own program from its own ignition (in the file's order the
 /// stage-3 program is phase 2, as the targeting's key paths expect; the stage-2 program
 /// phase 4).
 const PER_STAGE_STEERING: &str = r#"[[flight.steering]]
 start = { event = "ignition", stage = 3 }
-law = { type = "pitch_program", time_s = [0.0, 35.5, 71.0], pitch_deg = [31.2447, 12.06886421, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [0.0, 35.5, 71.0], pitch_deg = [31.2447, 12.06886421, -7.102986767499593] }
 
 [[flight.steering]]
 start_s = 490.0
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }
 
 [[flight.steering]]
 start = { event = "ignition", stage = 2 }
@@ -44,11 +44,11 @@ law = { type = "pitch_program", time_s = [0.0, 68.0], pitch_deg = [50.0731, 31.2
 /// What the per-stage programs command when stage 3 lights at 135 s, on the clock.
 const PER_STAGE_ON_THE_CLOCK_STAGE3_AT_135: &str = r#"[[flight.steering]]
 start_s = 62.0
-law = { type = "pitch_program", time_s = [62.0, 130.0, 135.0, 170.5, 206.0], pitch_deg = [50.0731, 31.2447, 31.2447, 12.06886421, -7.102986767504627] }
+law = { type = "pitch_program", time_s = [62.0, 130.0, 135.0, 170.5, 206.0], pitch_deg = [50.0731, 31.2447, 31.2447, 12.06886421, -7.102986767499593] }
 
 [[flight.steering]]
 start_s = 490.0
-law = { type = "local_horizontal", pitch_offset_deg = -7.102871482469562 }"#;
+law = { type = "local_horizontal", pitch_offset_deg = -7.102871482504709 }"#;
 
 fn mission(steering: &str, replacements: &[(&str, &str)]) -> Result<Mission, String> {
     assert!(DEFAULT_MISSION_TOML.contains(CLOCK_STEERING));

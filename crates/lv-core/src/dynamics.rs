@@ -15,7 +15,7 @@ use crate::frames::{
     angle_of_attack_rad, dcm_from_quat, sideslip_rad, Matrix3, Quaternion, Vector3,
 };
 use crate::guidance::{Guidance, GuidanceMode};
-use crate::integrate::OdeSystem;
+use crate::integrate::{OdeSystem, Point};
 use crate::model::Mission;
 use crate::saturation::{ActuatorDemand, ActuatorModes, Limited};
 use crate::vehicle::{Aerodynamics, MassProperties, RestartBurn};
@@ -273,6 +273,14 @@ impl OdeSystem<STATE_LEN> for PhaseContext<'_> {
         }
     }
 
+    fn point(
+        &self,
+        t_s: f64,
+        y: StateVector,
+    ) -> Result<Point<STATE_LEN, Diagnostics>, FlightError> {
+        point(self, t_s, y)
+    }
+
     fn post_step(&self, y: &mut StateVector) {
         let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
         for i in 6..10 {
@@ -522,16 +530,29 @@ pub fn derivative(
     t_s: f64,
     x: &StateVector,
 ) -> Result<(StateVector, Diagnostics), FlightError> {
-    let r_ecef: Vector3 = x.fixed_rows::<3>(0).into_owned();
+    let p = point(ctx, t_s, *x)?;
+    Ok((p.dy, p.aux))
+}
+
+/// [`derivative`] with its state, as the integrator's [`Point`]: built where the caller
+/// keeps it (its diagnostics are half a kilobyte, a step's end is one).
+pub fn point(
+    ctx: &PhaseContext,
+    t_s: f64,
+    y: StateVector,
+) -> Result<Point<STATE_LEN, Diagnostics>, FlightError> {
+    let r_ecef: Vector3 = y.fixed_rows::<3>(0).into_owned();
     let geodetic = ctx.mission.shape.altitude_and_ned(&r_ecef);
     if !ctx.row_quantities {
-        if let Some(p) = unsteered_point(ctx, t_s, x, &geodetic)? {
+        if let Some(p) = unsteered_point(ctx, t_s, &y, &geodetic)? {
             if p.qbar_pa <= AIR_QBAR_MIN_PA {
-                return Ok(above_the_air(p, geodetic));
+                let (dy, aux) = above_the_air(p, geodetic);
+                return Ok(Point { t_s, y, dy, aux });
             }
         }
     }
-    evaluate::<true>(ctx, t_s, x, geodetic)
+    let (dy, aux) = evaluate::<true>(ctx, t_s, &y, geodetic)?;
+    Ok(Point { t_s, y, dy, aux })
 }
 
 /// The diagnostics of a point mass that nothing steers above the air (no aerodynamic

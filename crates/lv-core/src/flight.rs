@@ -404,8 +404,10 @@ pub struct Flight {
     pub max_qbar: (f64, f64),
     /// Largest axial acceleration, g0, and when, s.
     pub max_axial_accel_g: (f64, f64),
-    /// Largest q̄·α_t (dynamic pressure times total angle of attack), Pa·rad, and when, s.
-    pub max_qalpha_pa_rad: (f64, f64),
+    /// Largest q̄·α_t (dynamic pressure times total angle of attack), Pa·deg, and when, s:
+    /// q̄ times α_t in degrees, as a trajectory row's `qalpha_pa_deg` is, so that a row at
+    /// the maximum shows the same bits and none shows more.
+    pub max_qalpha_pa_deg: (f64, f64),
     /// Steps that ended with Mach, α or β outside the aero table.
     pub aero_outside_table_count: usize,
     /// The flight time those steps cover, s (step lengths differ, so this is the measure to
@@ -430,7 +432,7 @@ impl Flight {
         use crate::model::PathQuantity;
         match quantity {
             PathQuantity::MaxQbarPa => self.max_qbar.0,
-            PathQuantity::MaxQalphaPaDeg => self.max_qalpha_pa_rad.0.to_degrees(),
+            PathQuantity::MaxQalphaPaDeg => self.max_qalpha_pa_deg.0,
             PathQuantity::MaxAxialAccelG => self.max_axial_accel_g.0,
             PathQuantity::MaxAttitudeRateDegS => {
                 self.max_attitude_rate_under_thrust(earth).0.to_degrees()
@@ -658,6 +660,9 @@ const ADAPTIVE_MAX_STEP_S: f64 = 10.0;
 pub const ADAPTIVE_MIN_STEP_S: f64 = 1e-6;
 /// Most attempts at one adaptive step.
 const ADAPTIVE_MAX_ATTEMPTS: u32 = 50;
+/// Above every total angle of attack in degrees (α_t ≤ π rad, whose conversion may round
+/// up to 180° and an ulp): q̄ times it bounds q̄·α_t, deg.
+const QALPHA_GATE_DEG: f64 = 181.0;
 /// Width of the bracket a condition event's time is located to, s.
 const EVENT_TIME_TOLERANCE_S: f64 = 1e-9;
 
@@ -1237,14 +1242,14 @@ impl<'m> Simulation<'m> {
             // output time falls on it by chance: `row_at` derives it again), and with no
             // navigation only the step's checks read it. Above the air those need no angle
             // once the largest q̄·α_t so far exceeds what an out-of-air q̄ could give.
-            let out_of_air_qalpha_max = std::f64::consts::PI * crate::dynamics::AIR_QBAR_MIN_PA;
+            let out_of_air_qalpha_max = QALPHA_GATE_DEG * crate::dynamics::AIR_QBAR_MIN_PA;
             let step_ctx = PhaseContext {
                 row_quantities: lands_on.is_some()
                     || self.navigation.is_some()
                     || self.max_qalpha.0 < out_of_air_qalpha_max,
                 ..ctx.clone()
             };
-            let step = match method {
+            let mut step = match method {
                 IntegratorMethod::Rk4 => step_fixed(&step_ctx, Method::Rk4, &current, h)?,
                 IntegratorMethod::Adaptive => {
                     let AdaptiveStep { step, report } = step_adaptive(
@@ -1271,7 +1276,7 @@ impl<'m> Simulation<'m> {
             // Condition events: the earliest sign change within the step, located on the
             // step's dense output; the state there is the interpolated one.
             let mut fired: Option<(Condition, f64)> = None;
-            for c in self.conditions().into_iter().flatten() {
+            for &c in self.conditions().iter().flatten() {
                 let g0 = self.condition_value(c, &current.y, &current.aux);
                 let g1 = self.condition_value(c, &step.end.y, &step.end.aux);
                 if !self.crosses(c, g0, g1, &step.end.y) {
@@ -1309,14 +1314,17 @@ impl<'m> Simulation<'m> {
                 outputs_done += 1;
                 next_output = outputs_done as f64 * interval;
             }
-            let (fired, mut end) = match fired {
+            // The step's end becomes the event's point where one fires inside it (the end is
+            // kept in place, not moved: it is most of a kilobyte).
+            let fired = match fired {
                 Some((c, t_event)) if t_event < step.t1_s() => {
                     lands_on = Some(t_event);
-                    (Some(c), dense_point(&ctx, &step, t_event)?)
+                    step.end = dense_point(&ctx, &step, t_event)?;
+                    Some(c)
                 }
-                Some((c, _)) => (Some(c), step.end),
-                None => (None, step.end),
+                other => other.map(|(c, _)| c),
             };
+            let end = &mut step.end;
             if end.y.iter().any(|v| !v.is_finite()) {
                 return Err(FlightError::NonFinite { t_s: end.t_s });
             }
@@ -1325,8 +1333,9 @@ impl<'m> Simulation<'m> {
             let simultaneous: Vec<Condition> = match fired {
                 Some(first) => self
                     .conditions()
-                    .into_iter()
+                    .iter()
                     .flatten()
+                    .copied()
                     .filter(|&c| c != first)
                     .filter(|&c| {
                         let g0 = self.condition_value(c, &current.y, &current.aux);
@@ -1347,7 +1356,7 @@ impl<'m> Simulation<'m> {
             self.t_s = lands_on.unwrap_or(step_end_s);
             end.t_s = self.t_s;
             self.x = end.y;
-            self.advance_navigation(&current, &end);
+            self.advance_navigation(&current, end);
             self.track_extremes(self.t_s, &end.aux, Some(self.t_s - current.t_s));
             let output_due = self.t_s == next_output;
             if output_due {
@@ -1360,7 +1369,7 @@ impl<'m> Simulation<'m> {
                     let row = self.row_with(end.aux)?;
                     self.add_row(row);
                 }
-                current = end;
+                current = step.end;
             } else {
                 // The state arriving, under the configuration before the events.
                 let arriving = self.row_with(end.aux)?;
@@ -1412,9 +1421,11 @@ impl<'m> Simulation<'m> {
         if axial > self.max_axial.0 {
             self.max_axial = (axial, t_s);
         }
-        // α_t ≤ π: a step whose q̄·π cannot beat the largest so far needs no angle.
-        if d.qbar_pa * std::f64::consts::PI > self.max_qalpha.0 {
-            let qalpha = d.qbar_pa * total_angle_of_attack_rad(d.alpha_rad, d.beta_rad);
+        // α_t ≤ 180°: a step whose q̄·180° cannot beat the largest so far needs no angle.
+        if d.qbar_pa * QALPHA_GATE_DEG > self.max_qalpha.0 {
+            // A row's expression (q̄ times α_t in degrees), the same bits.
+            let qalpha =
+                d.qbar_pa * total_angle_of_attack_rad(d.alpha_rad, d.beta_rad).to_degrees();
             if qalpha > self.max_qalpha.0 {
                 self.max_qalpha = (qalpha, t_s);
             }
@@ -2325,7 +2336,7 @@ impl<'m> Simulation<'m> {
             }),
             max_qbar: self.max_qbar,
             max_axial_accel_g: self.max_axial,
-            max_qalpha_pa_rad: self.max_qalpha,
+            max_qalpha_pa_deg: self.max_qalpha,
             aero_outside_table_count: self.aero_outside,
             aero_outside_table_s: self.aero_outside_s,
             steps_above_tolerance: self.steps_above_tolerance,

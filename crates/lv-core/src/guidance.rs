@@ -4,8 +4,8 @@
 
 use crate::closed_loop::{FixedPlane, Steering};
 use crate::frames::{
-    dcm_from_quat, dcm_from_x_axis_zero_roll, quat_from_dcm, quat_from_euler321, Attitude,
-    EarthRotation, Euler321, Matrix3, Quaternion, Vector3,
+    dcm_from_direction_zero_roll, dcm_from_quat, dcm_from_x_axis_zero_roll, quat_from_dcm,
+    quat_from_euler321, Attitude, EarthRotation, Euler321, Matrix3, Quaternion, SinCos, Vector3,
 };
 use crate::model::{Mission, SteeringLaw};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -149,7 +149,8 @@ impl GuidanceMode {
 /// Guidance for one flight: the laws plus the target plane fixed at lift-off.
 #[derive(Debug, Clone)]
 pub struct Guidance {
-    azimuth_rad: f64,
+    /// The launch azimuth with its sine and cosine.
+    azimuth: SinCos,
     pitchover_start_s: f64,
     pitchover_end_s: f64,
     pitchover_angle_rad: f64,
@@ -192,7 +193,7 @@ impl Guidance {
         };
         let normal_eci = up.cross(&along).normalize();
         Self {
-            azimuth_rad: f.azimuth_rad,
+            azimuth: SinCos::of(f.azimuth_rad),
             // Without a pitch-over the law is never entered.
             pitchover_start_s: f.pitchover.map_or(0.0, |p| p.start_s),
             pitchover_end_s: f.pitchover.map_or(1.0, |p| p.end_s),
@@ -342,33 +343,29 @@ impl Guidance {
         accel_m_s2: f64,
     ) -> Attitude {
         let c_ned_ecef = *c_ned_ecef;
-        // The NED frame's quaternion only where a law is given in NED angles (most
-        // evaluations need none).
-        let ned = |yaw_rad: f64, pitch_rad: f64| {
-            Attitude::Quat(
-                quat_from_euler321(&Euler321 {
-                    yaw_rad,
-                    pitch_rad,
-                    roll_rad: 0.0,
-                }) * quat_from_dcm(&c_ned_ecef),
-            )
+        // A law given in NED angles, at the launch azimuth: its DCM or quaternion is built
+        // only where it is asked for.
+        let ned = |pitch_rad: f64| Attitude::YawPitchFrom {
+            yaw: self.azimuth,
+            pitch_rad,
+            dcm_n_from_a: c_ned_ecef,
         };
         match mode {
-            GuidanceMode::Vertical => ned(self.azimuth_rad, FRAC_PI_2),
+            GuidanceMode::Vertical => ned(FRAC_PI_2),
             GuidanceMode::Pitchover => {
                 let s = ((t_s - self.pitchover_start_s)
                     / (self.pitchover_end_s - self.pitchover_start_s))
                     .clamp(0.0, 1.0);
-                ned(self.azimuth_rad, FRAC_PI_2 - s * self.pitchover_angle_rad)
+                ned(FRAC_PI_2 - s * self.pitchover_angle_rad)
             }
             GuidanceMode::GravityTurn => {
                 let down_ecef = c_ned_ecef.row(2).transpose();
                 let speed = v_air_ecef.norm();
                 if speed < 1.0 || v_air_ecef.dot(&down_ecef) < -0.999_999 * speed {
                     // At rest or straight up: the launch azimuth sets the roll.
-                    ned(self.azimuth_rad, FRAC_PI_2)
+                    ned(FRAC_PI_2)
                 } else {
-                    Attitude::Dcm(dcm_from_x_axis_zero_roll(&(v_air_ecef / speed), &down_ecef))
+                    Attitude::Dcm(dcm_from_direction_zero_roll(v_air_ecef, speed, &down_ecef))
                 }
             }
             GuidanceMode::InertialHold { q_body_from_eci } => {
@@ -376,7 +373,7 @@ impl Guidance {
             }
             GuidanceMode::PitchProgram { time_s, pitch_rad } => {
                 let pitch = interpolate(time_s, pitch_rad, t_s);
-                self.in_plane(pitch, t_s, r_ecef, v_ecef, accel_m_s2, &c_ned_ecef, &ned)
+                self.in_plane(pitch, t_s, r_ecef, v_ecef, accel_m_s2, &c_ned_ecef, ned)
             }
             GuidanceMode::InertialProgram {
                 time_s,
@@ -414,7 +411,7 @@ impl Guidance {
                 v_ecef,
                 accel_m_s2,
                 &c_ned_ecef,
-                &ned,
+                ned,
             ),
         }
     }
@@ -446,10 +443,10 @@ impl Guidance {
         v_ecef: &Vector3,
         accel_m_s2: f64,
         c_ned_ecef: &crate::frames::Matrix3,
-        ned: &dyn Fn(f64, f64) -> Attitude,
+        ned: impl Fn(f64) -> Attitude,
     ) -> Attitude {
         let Some(cos_inclination) = self.aim_cos_inclination else {
-            return ned(self.azimuth_rad, pitch_rad);
+            return ned(pitch_rad);
         };
         let _ = t_s;
         // Geocentric local frame and inertial velocity, both in ECEF axes (a heading is the

@@ -92,7 +92,7 @@ impl Fall {
         for peak in [
             &mut f.max_qbar,
             &mut f.max_axial_accel_g,
-            &mut f.max_qalpha_pa_rad,
+            &mut f.max_qalpha_pa_deg,
         ] {
             peak.1 += dt;
         }

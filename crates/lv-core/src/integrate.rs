@@ -40,6 +40,14 @@ pub trait OdeSystem<const N: usize> {
         }
     }
 
+    /// The point at time `t_s` (s) and state `y`: the state with its derivative and
+    /// quantities. By default built from [`Self::derivative`]; a system whose quantities
+    /// are large may build it where the caller keeps it (the same bits).
+    fn point(&self, t_s: f64, y: SVector<f64, N>) -> Result<Point<N, Self::Aux>, Self::Error> {
+        let (dy, aux) = self.derivative(t_s, &y)?;
+        Ok(Point { t_s, y, dy, aux })
+    }
+
     /// Applied to every new state (the end of a step, an interpolated state) before its
     /// derivative is evaluated: a projection back onto an invariant. Nothing by default.
     fn post_step(&self, _y: &mut SVector<f64, N>) {}
@@ -65,9 +73,7 @@ impl<const N: usize, A> Point<N, A> {
     where
         S: OdeSystem<N, Aux = A>,
     {
-        system
-            .derivative(t_s, &y)
-            .map(|(dy, aux)| Self { t_s, y, dy, aux })
+        system.point(t_s, y)
     }
 }
 
@@ -321,7 +327,7 @@ where
 }
 
 /// [`tableau_attempt`] for RK4, written out.
-#[inline]
+#[inline(always)]
 fn rk4_attempt<S, const N: usize>(
     system: &S,
     start: &Point<N, S::Aux>,
@@ -423,7 +429,11 @@ pub fn step_fixed<S, const N: usize>(
 where
     S: OdeSystem<N>,
 {
-    Ok(attempt(system, method, start, h_s)?.0)
+    match method {
+        // Built where the caller keeps it (the step is about a kilobyte).
+        Method::Rk4 => rk4_attempt(system, start, h_s),
+        Method::DormandPrince54 => Ok(tableau_attempt(system, method, start, h_s)?.0),
+    }
 }
 
 /// Tolerances and limits of the adaptive step.

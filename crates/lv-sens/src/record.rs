@@ -357,8 +357,8 @@ impl Loads {
     pub fn of(f: &Flight) -> Self {
         Self {
             max_qbar_pa: f.max_qbar.0,
-            max_qalpha_pa_deg: f.max_qalpha_pa_rad.0.to_degrees(),
-            max_qalpha_t_s: f.max_qalpha_pa_rad.1,
+            max_qalpha_pa_deg: f.max_qalpha_pa_deg.0,
+            max_qalpha_t_s: f.max_qalpha_pa_deg.1,
         }
     }
 }

@@ -210,8 +210,8 @@ fn print_summary(
     writeln!(
         out,
         "max q·alpha {:.1} kPa·deg at {:.1} s (dynamic pressure × total angle of attack)",
-        f.max_qalpha_pa_rad.0.to_degrees() / 1e3,
-        f.max_qalpha_pa_rad.1
+        f.max_qalpha_pa_deg.0 / 1e3,
+        f.max_qalpha_pa_deg.1
     )?;
     if let Some(i) = &f.insertion {
         let e = &i.elements;

@@ -87,9 +87,13 @@ impl GravityModel {
                 j2,
                 radius_m,
             } => {
-                let central = -mu_m3_s2 / (r * r * r) * r_ecef;
-                let zr2 = (r_ecef.z / r).powi(2);
-                let k = -1.5 * j2 * mu_m3_s2 * radius_m * radius_m / r.powi(5);
+                // One division: the powers of 1/r are products of it.
+                let inv_r = 1.0 / r;
+                let inv_r2 = inv_r * inv_r;
+                let inv_r3 = inv_r2 * inv_r;
+                let central = (-mu_m3_s2 * inv_r3) * r_ecef;
+                let zr2 = r_ecef.z * r_ecef.z * inv_r2;
+                let k = -1.5 * j2 * mu_m3_s2 * radius_m * radius_m * (inv_r3 * inv_r2);
                 central
                     + k * Vector3::new(
                         r_ecef.x * (1.0 - 5.0 * zr2),

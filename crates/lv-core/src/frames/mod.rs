@@ -46,9 +46,9 @@ pub use geodesy::{
     geodetic_to_ecef, transport_rate_ned_rad_s, Geodetic,
 };
 pub use rotation::{
-    dcm_from_euler321, dcm_from_quat, dcm_from_x_axis_zero_roll, euler321_from_dcm,
-    euler321_from_quat, quat_from_dcm, quat_from_euler321, quat_from_x_axis_zero_roll, rotation_by,
-    Attitude, Euler321,
+    dcm_from_direction_zero_roll, dcm_from_euler321, dcm_from_quat, dcm_from_x_axis_zero_roll,
+    dcm_from_yaw_pitch, euler321_from_dcm, euler321_from_quat, quat_from_dcm, quat_from_euler321,
+    quat_from_x_axis_zero_roll, rotation_by, Attitude, Euler321, SinCos,
 };
 pub use shape::PlanetShape;
 

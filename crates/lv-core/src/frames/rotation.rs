@@ -109,20 +109,81 @@ pub fn dcm_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Matrix3 {
     Matrix3::from_rows(&[x_a.transpose(), y.transpose(), z.transpose()])
 }
 
+/// [`dcm_from_x_axis_zero_roll`] with the x axis along `direction_a` of length
+/// `length` (|direction_a| > 0): the two unit axes are scaled from `direction_a` each, so
+/// that neither normalization waits for the other (the y axis's length is |down × d|).
+#[inline]
+pub fn dcm_from_direction_zero_roll(
+    direction_a: &Vector3,
+    length: f64,
+    down_a: &Vector3,
+) -> Matrix3 {
+    let x = direction_a / length;
+    let y = down_a.cross(direction_a);
+    let y = y / y.norm();
+    let z = x.cross(&y);
+    Matrix3::from_rows(&[x.transpose(), y.transpose(), z.transpose()])
+}
+
 /// [`dcm_from_x_axis_zero_roll`] as the quaternion `q_b_from_a`.
 pub fn quat_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Quaternion {
     quat_from_dcm(&dcm_from_x_axis_zero_roll(x_a, down_a))
 }
 
-/// An attitude `b_from_a` in the form that built it, a DCM or a quaternion: the other form
-/// is computed only where it is asked for (the 3DOF equations need only the DCM, the
-/// autopilot only the quaternion).
+/// An angle, rad, with its sine and cosine: taken once where the angle is a constant of
+/// many evaluations (a law's heading).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SinCos {
+    /// The angle, rad.
+    pub rad: f64,
+    /// sin(rad).
+    pub sin: f64,
+    /// cos(rad).
+    pub cos: f64,
+}
+
+impl SinCos {
+    /// `angle_rad` with its sine and cosine.
+    #[inline]
+    pub fn of(angle_rad: f64) -> Self {
+        let (sin, cos) = crate::math::sin_cos(angle_rad);
+        Self {
+            rad: angle_rad,
+            sin,
+            cos,
+        }
+    }
+}
+
+/// `dcm_b_from_n` of the 3-2-1 Euler angles yaw, pitch and zero roll of b relative to n,
+/// from their sines and cosines: R2(pitch) · R3(yaw), no trigonometry.
+#[inline]
+pub fn dcm_from_yaw_pitch(yaw: &SinCos, pitch: &SinCos) -> Matrix3 {
+    let (sy, cy, sp, cp) = (yaw.sin, yaw.cos, pitch.sin, pitch.cos);
+    Matrix3::new(cp * cy, cp * sy, -sp, -sy, cy, 0.0, sp * cy, sp * sy, cp)
+}
+
+/// An attitude `b_from_a` in the form that built it: the other forms are computed only
+/// where they are asked for (the 3DOF equations need only the DCM, the autopilot only the
+/// quaternion).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Attitude {
     /// As `dcm_b_from_a`.
     Dcm(Matrix3),
     /// As `q_b_from_a`.
     Quat(Quaternion),
+    /// As the 3-2-1 Euler angles `yaw` and `pitch_rad` (zero roll) of b relative to a frame
+    /// n that is itself `dcm_n_from_a` (a law given in the local NED frame's angles). Its
+    /// DCM takes one sine and cosine (the pitch's), its quaternion those of the half
+    /// angles.
+    YawPitchFrom {
+        /// Yaw of b relative to n, with its sine and cosine.
+        yaw: SinCos,
+        /// Pitch of b relative to n, rad.
+        pitch_rad: f64,
+        /// `dcm_n_from_a`.
+        dcm_n_from_a: Matrix3,
+    },
 }
 
 impl Attitude {
@@ -132,6 +193,17 @@ impl Attitude {
         match self {
             Self::Dcm(c) => quat_from_dcm(c),
             Self::Quat(q) => *q,
+            Self::YawPitchFrom {
+                yaw,
+                pitch_rad,
+                dcm_n_from_a,
+            } => {
+                quat_from_euler321(&Euler321 {
+                    yaw_rad: yaw.rad,
+                    pitch_rad: *pitch_rad,
+                    roll_rad: 0.0,
+                }) * quat_from_dcm(dcm_n_from_a)
+            }
         }
     }
 
@@ -141,6 +213,11 @@ impl Attitude {
         match self {
             Self::Dcm(c) => *c,
             Self::Quat(q) => dcm_from_quat(q),
+            Self::YawPitchFrom {
+                yaw,
+                pitch_rad,
+                dcm_n_from_a,
+            } => dcm_from_yaw_pitch(yaw, &SinCos::of(*pitch_rad)) * dcm_n_from_a,
         }
     }
 }
@@ -163,6 +240,44 @@ mod tests {
             }
         }
         v
+    }
+
+    /// A yaw-pitch attitude's three forms are one rotation: its DCM is the Euler DCM's
+    /// (zero roll) times the frame's, and its quaternion's DCM, over every quadrant.
+    #[test]
+    fn yaw_pitch_attitude_forms_agree() {
+        let c_n_a = dcm_from_euler321(&Euler321 {
+            yaw_rad: 0.7,
+            pitch_rad: -0.4,
+            roll_rad: 2.1,
+        });
+        for e in angles().into_iter().filter(|e| e.roll_rad == 0.0) {
+            let a = Attitude::YawPitchFrom {
+                yaw: SinCos::of(e.yaw_rad),
+                pitch_rad: e.pitch_rad,
+                dcm_n_from_a: c_n_a,
+            };
+            let euler = dcm_from_euler321(&e) * c_n_a;
+            assert!((a.dcm() - euler).norm() < 2e-15, "{e:?}");
+            assert!((dcm_from_quat(&a.quat()) - euler).norm() < 2e-15, "{e:?}");
+        }
+    }
+
+    /// Built from a direction of any length, the zero-roll attitude is the one built from
+    /// its unit vector.
+    #[test]
+    fn zero_roll_from_a_direction_is_from_its_unit_vector() {
+        let down = Vector3::new(0.3, -0.2, -0.9).normalize();
+        for d in [
+            Vector3::new(7000.0, 12.0, -300.0),
+            Vector3::new(-0.002, 0.001, 0.0005),
+            Vector3::new(1.0, 1.0, 1.0),
+        ] {
+            let a = dcm_from_direction_zero_roll(&d, d.norm(), &down);
+            let b = dcm_from_x_axis_zero_roll(&d.normalize(), &down);
+            assert!((a - b).norm() < 1e-15, "{d}");
+            assert!((a * a.transpose() - Matrix3::identity()).norm() < 1e-15);
+        }
     }
 
     #[test]

@@ -66,7 +66,7 @@ fn molecular_weight_ratio(z_m: f64) -> f64 {
         return 1.0;
     }
     let x = ((z_m - 80_000.0) / 500.0).min(12.0);
-    let i = (x.floor() as usize).min(11);
+    let i = (x as usize).min(11); // x ≥ 0: the truncation is the floor
     let frac = x - i as f64;
     M_RATIO_80_86[i] + (M_RATIO_80_86[i + 1] - M_RATIO_80_86[i]) * frac
 }

@@ -21,7 +21,8 @@ fn hermite(values: &[f64], slopes: &[f64], z_m: f64) -> f64 {
     if x >= last as f64 {
         return values[last] + slopes[last] * (z_m - UPPER_MODEL_TOP_M);
     }
-    let i = (x.floor().max(0.0) as usize).min(last - 1);
+    // x ≥ 0 above 86 km: the truncation is the floor (a conversion, not a call).
+    let i = (x.max(0.0) as usize).min(last - 1);
     let s = x - i as f64;
     let h = NODE_SPACING_M;
     let s2 = s * s;
