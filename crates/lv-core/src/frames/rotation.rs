@@ -104,9 +104,8 @@ pub fn euler321_from_quat(q: &Quaternion) -> Euler321 {
 /// relative to a local NED frame whose down axis is `down_a`, without trigonometry.
 /// `x_a` must not be parallel to `down_a`.
 pub fn dcm_from_x_axis_zero_roll(x_a: &Vector3, down_a: &Vector3) -> Matrix3 {
-    let y = down_a.cross(x_a).normalize();
-    let z = x_a.cross(&y);
-    Matrix3::from_rows(&[x_a.transpose(), y.transpose(), z.transpose()])
+    // A unit vector divided by 1 is itself: the same bits.
+    dcm_from_direction_zero_roll(x_a, 1.0, down_a)
 }
 
 /// [`dcm_from_x_axis_zero_roll`] with the x axis along `direction_a` of length
