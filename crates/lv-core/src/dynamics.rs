@@ -168,6 +168,11 @@ pub struct PhaseContext<'a> {
     /// [`ActuatorModes::CLAMPED`] unless the caller locates their switches (as a flight
     /// does).
     pub actuators: ActuatorModes,
+    /// The active stage's propellant from where it can no longer change on (its burn
+    /// over, or cut off; [`settled_propellant`]): taken once for the phase rather than at
+    /// every evaluation of its coast. `None` without an active stage, or in a restart
+    /// not cut off.
+    pub settled_propellant: Option<SettledPropellant>,
     /// Whether [`derivative`]'s diagnostics must hold everything a trajectory row reads
     /// (true unless the caller clears it). Cleared, a point mass that nothing steers above
     /// the air (q̄ ≤ 1 mPa, no aerodynamic force) gets only what its rate computes: its
@@ -237,9 +242,44 @@ impl<'a> PhaseContext<'a> {
             boosters,
             restart: None,
             actuators: ActuatorModes::CLAMPED,
+            settled_propellant: active_stage
+                .and_then(|k| settled_propellant(&v.stages[k], ignition_s[k], shutdown_s[k], None)),
             row_quantities: true,
         }
     }
+}
+
+/// A stage's propellant once it stops changing ([`settled_propellant`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SettledPropellant {
+    /// Time since the burn's ignition (as [`core_stack_mass`] takes it: the time, at most
+    /// the cutoff, less the ignition), s, from which the propellant is `kg`.
+    pub since_s: f64,
+    /// Propellant on board from then on, kg ([`stage_propellant_kg`]'s value).
+    pub kg: f64,
+}
+
+/// Where the propellant of `stage` (ignited at `ignition_s`, cut off at `cutoff_s`,
+/// infinite if not; a later burn with `restart`) stops changing: from the end of its nominal
+/// burn (a first burn: the motor's and the engine's burned mass are constant past it) or its
+/// cutoff, whichever comes first, with the value [`stage_propellant_kg`] gives from there on
+/// (the same bits). `None` for a stage not ignited yet, a stage without a motor, or a restart
+/// not cut off (its end depends on its schedule).
+pub fn settled_propellant(
+    stage: &crate::vehicle::Stage,
+    ignition_s: f64,
+    cutoff_s: f64,
+    restart: Option<&RestartBurn>,
+) -> Option<SettledPropellant> {
+    let cutoff_since_s = cutoff_s - ignition_s;
+    let since_s = match restart {
+        None => stage.propulsion.nominal_burn_time_s()?.min(cutoff_since_s),
+        Some(_) => cutoff_since_s,
+    };
+    since_s.is_finite().then(|| SettledPropellant {
+        since_s,
+        kg: stage_propellant_kg(stage, since_s, restart),
+    })
 }
 
 /// The equations of motion as the integrator sees them: the derivative with its
@@ -427,7 +467,10 @@ fn core_stack_mass(ctx: &PhaseContext, t_s: f64) -> MassProperties {
         Some(k) => {
             let stage = &ctx.mission.vehicle.stages[k];
             let since = t_s.min(ctx.shutdown_s[k]) - ctx.ignition_s[k];
-            let remaining = stage_propellant_kg(stage, since, ctx.restart.as_ref());
+            let remaining = match ctx.settled_propellant {
+                Some(settled) if since >= settled.since_s => settled.kg,
+                _ => stage_propellant_kg(stage, since, ctx.restart.as_ref()),
+            };
             match ctx.dof {
                 Dof::Six => stage.mass_properties_with(&ctx.fixed_and_active_inert, remaining),
                 Dof::Three => MassProperties {
@@ -1063,6 +1106,44 @@ mod tests {
             ..ctx.clone()
         };
         (full, derivative(&checks_only, t_s, &x).unwrap())
+    }
+
+    #[test]
+    fn the_settled_propellant_is_the_propellant_of_every_later_time_bit_for_bit() {
+        let m = Mission::default_mission().unwrap();
+        let ignition_s = clock_ignition_s(&m);
+        for (k, stage) in m.vehicle.stages.iter().enumerate() {
+            let ign = ignition_s[k];
+            let burn_s = stage.propulsion.nominal_burn_time_s().unwrap();
+            // Burnt out as planned, and cut off a third of the way through.
+            for cutoff_s in [f64::INFINITY, ign + burn_s / 3.0] {
+                let settled = settled_propellant(stage, ign, cutoff_s, None).unwrap();
+                for dt_s in [0.0, 1e-9, 0.37, 12.5, 3.0e3] {
+                    let t_s = ign + settled.since_s + dt_s;
+                    let since = t_s.min(cutoff_s) - ign;
+                    assert!(since >= settled.since_s);
+                    assert_eq!(
+                        stage_propellant_kg(stage, since, None).to_bits(),
+                        settled.kg.to_bits(),
+                        "stage {k}, cutoff {cutoff_s} s, {dt_s} s on"
+                    );
+                }
+                // Before it, the propellant still changes: the settled value is not used.
+                let before = settled.since_s * 0.5;
+                assert!(stage_propellant_kg(stage, before, None) > settled.kg);
+            }
+        }
+        // Not ignited (an infinite ignition time): no time since it reaches a settled value.
+        let stage = &m.vehicle.stages[0];
+        if let Some(s) = settled_propellant(stage, f64::INFINITY, f64::INFINITY, None) {
+            let since = 500.0_f64.min(f64::INFINITY) - f64::INFINITY;
+            assert!(
+                since.partial_cmp(&s.since_s) != Some(std::cmp::Ordering::Greater)
+                    && since != s.since_s,
+                "{since} against {}",
+                s.since_s
+            );
+        }
     }
 
     #[test]

@@ -863,6 +863,14 @@ impl<'m> Simulation<'m> {
             boosters: &self.boosters,
             restart: self.restart_burn,
             actuators: self.actuators,
+            settled_propellant: self.active.and_then(|k| {
+                crate::dynamics::settled_propellant(
+                    &self.mission.vehicle.stages[k],
+                    self.ignition_s[k],
+                    self.shutdown_s[k],
+                    self.restart_burn.as_ref(),
+                )
+            }),
             row_quantities: true,
         }
     }

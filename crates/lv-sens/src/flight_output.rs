@@ -333,8 +333,8 @@ impl TrajectoryText {
     ) -> std::io::Result<()> {
         let line = &mut self.line;
         line.number(r.t_s);
-        line.text(&r.phase.to_string());
-        line.text(&r.stage.to_string());
+        line.text(r.phase.name());
+        line.shown(&r.stage);
         for &v in numbers {
             line.number(v);
         }

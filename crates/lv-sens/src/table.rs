@@ -35,20 +35,33 @@ impl Serialize for Num {
     }
 }
 
-/// Appends the text of a finite number cell ([`Num`]) to `out`, formatted in `buffer`.
+/// Appends the text of a finite number cell ([`Num`]) to `out`, formatted in `buffer`:
+/// zmij's shortest round-trip text without the `.0` of a whole number and without the `+`
+/// of a positive exponent (`2e16`, not `2e+16`).
 fn push_number_text(out: &mut String, buffer: &mut zmij::Buffer, value: f64) {
     let text = buffer.format_finite(value);
-    let text = text.strip_suffix(".0").unwrap_or(text);
-    // A `+` is only ever the exponent's sign, within the last five bytes (`e+308`).
-    let tail = text.len().saturating_sub(5);
-    match text.as_bytes()[tail..].iter().position(|&b| b == b'+') {
+    let n = text.len();
+    // A `+` is only ever the exponent's sign, followed by one to three digits (`e+308`);
+    // looked for at those three places alone (a trajectory writes tens of thousands of
+    // numbers: a scan of the last five bytes was a fifth of each one's text).
+    let plus = match text.as_bytes() {
+        [.., b'+', _] => Some(n - 2),
+        [.., b'+', _, _] => Some(n - 3),
+        [.., b'+', _, _, _] => Some(n - 4),
+        _ => None,
+    };
+    match plus {
         Some(i) => {
-            let plus = tail + i;
-            out.push_str(&text[..plus]);
-            out.push_str(&text[plus + 1..]);
+            out.push_str(&text[..i]);
+            out.push_str(&text[i + 1..]);
         }
-        None => out.push_str(text),
+        None => out.push_str(text.strip_suffix(".0").unwrap_or(text)),
     }
+}
+
+/// Whether a text cell must be quoted: it holds a comma, a quote or a line break.
+fn needs_quotes(value: &str) -> bool {
+    value.contains([',', '"', '\n', '\r'])
 }
 
 /// One CSV line built cell by cell, the same text as the `csv` crate's serialization of
@@ -84,7 +97,26 @@ impl LineWriter {
     /// line break.
     pub fn text(&mut self, value: &str) {
         self.separate();
-        if value.contains([',', '"', '\n', '\r']) {
+        self.push_text(value);
+    }
+
+    /// A text cell of `value`'s [`std::fmt::Display`] form (as [`Self::text`] of its
+    /// `to_string()`), written in place: no allocation a cell.
+    pub fn shown(&mut self, value: &impl std::fmt::Display) {
+        use std::fmt::Write;
+        self.separate();
+        let start = self.line.len();
+        // Writing to a `String` cannot fail.
+        let _ = write!(self.line, "{value}");
+        if needs_quotes(&self.line[start..]) {
+            let cell = self.line.split_off(start);
+            self.push_text(&cell);
+        }
+    }
+
+    /// `value` as a cell's text, quoted (quotes inside doubled) when it must be.
+    fn push_text(&mut self, value: &str) {
+        if needs_quotes(value) {
             self.line.push('"');
             self.line.push_str(&value.replace('"', "\"\""));
             self.line.push('"');
@@ -153,6 +185,12 @@ pub fn header<T: Serialize>(sample: &T) -> Vec<String> {
     let bytes = w.into_inner().expect("writing to memory");
     let text = String::from_utf8(bytes).expect("field names are UTF-8");
     let line = text.lines().next().unwrap_or_default();
+    // The writer quotes a name only where it must (a comma, a quote or a line break in
+    // it): a line without a quote splits at its commas. A CSV reader (its parser's tables
+    // built for it, about 40 µs at start-up) reads the rest.
+    if !line.contains('"') {
+        return line.split(',').map(String::from).collect();
+    }
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .from_reader(line.as_bytes());
@@ -249,6 +287,21 @@ mod tests {
     }
 
     #[test]
+    fn a_shown_cell_is_the_text_cell_of_its_display_form() {
+        for value in ["gravity_turn", "a, b", "say \"x\"", "", "7"] {
+            let (mut shown, mut text) = (LineWriter::default(), LineWriter::default());
+            shown.number(1.0);
+            shown.shown(&value);
+            text.number(1.0);
+            text.text(value);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            shown.end(&mut a).unwrap();
+            text.end(&mut b).unwrap();
+            assert_eq!(a, b, "{value:?}");
+        }
+    }
+
+    #[test]
     fn a_line_built_by_hand_is_the_serializer_s() {
         let mut w = LineWriter::default();
         let mut out = Vec::new();
@@ -304,6 +357,14 @@ mod tests {
             header_line(&["a".into(), "b,c".into()]),
             "a,\"b,c\"".to_string()
         );
+        // A name the writer must quote is read back whole.
+        #[derive(Serialize)]
+        struct Quoted {
+            #[serde(rename = "x, \"y\"")]
+            x: f64,
+            z: f64,
+        }
+        assert_eq!(header(&Quoted { x: 0.0, z: 0.0 }), ["x, \"y\"", "z"]);
     }
 
     #[test]
