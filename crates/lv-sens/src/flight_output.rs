@@ -429,7 +429,8 @@ pub enum WrittenRows {
 /// until one comes back, and the rows of its last list: the work is shared out as each
 /// thread has time, whatever the thread that completes a row the same bits. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
-/// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
+/// ([`crate::mission_file::write_atomically_with`], the file it replaces deleted through
+/// `old_files` where given) once the flight has ended; a flight that
 /// panics leaves no file. Returns the flight, with all its rows ([`WrittenRows::Kept`],
 /// whatever became of the file) or none ([`WrittenRows::Dropped`]), and how the writing
 /// went.
@@ -438,8 +439,15 @@ pub fn fly_writing_trajectory(
     options: lv_core::flight::FlightOptions,
     path: &std::path::Path,
     rows_after: WrittenRows,
+    old_files: Option<&crate::mission_file::OldFiles>,
 ) -> (Flight, std::io::Result<()>) {
-    fly_writing_trajectory_sharing(mission, options, path, rows_after, Sharing::AsAhead)
+    fly_writing_trajectory_sharing(
+        mission,
+        options,
+        (path, old_files),
+        rows_after,
+        Sharing::AsAhead,
+    )
 }
 
 /// How the flight's thread shares the completion of the rows with the writer
@@ -456,7 +464,7 @@ enum Sharing {
 fn fly_writing_trajectory_sharing(
     mission: &Mission,
     options: lv_core::flight::FlightOptions,
-    path: &std::path::Path,
+    (path, old_files): (&std::path::Path, Option<&crate::mission_file::OldFiles>),
     rows_after: WrittenRows,
     sharing: Sharing,
 ) -> (Flight, std::io::Result<()>) {
@@ -486,31 +494,35 @@ fn fly_writing_trajectory_sharing(
                 }
                 let _ = to_flight.send(list);
             };
-            let written = crate::mission_file::write_atomically(path, |w| {
-                // The numbers the flight completes and the text's are over one planet.
-                let mut text = TrajectoryText::new(planet, mission.vehicle.has_fins());
-                let mut failed = text.header(w).err();
-                for message in from_flight.iter() {
-                    match message {
-                        RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r, numbers| {
-                            if failed.is_none() {
-                                failed = text.row_with_numbers(w, r, numbers).err();
+            let written = crate::mission_file::write_atomically_with(
+                path,
+                |w| {
+                    // The numbers the flight completes and the text's are over one planet.
+                    let mut text = TrajectoryText::new(planet, mission.vehicle.has_fins());
+                    let mut failed = text.header(w).err();
+                    for message in from_flight.iter() {
+                        match message {
+                            RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r, numbers| {
+                                if failed.is_none() {
+                                    failed = text.row_with_numbers(w, r, numbers).err();
+                                }
+                            }),
+                            RowsMessage::End => {
+                                ended = true;
+                                break;
                             }
-                        }),
-                        RowsMessage::End => {
-                            ended = true;
-                            break;
                         }
                     }
-                }
-                match (failed, ended) {
-                    (Some(e), _) => Err(e),
-                    (None, false) => {
-                        Err(std::io::Error::other("the flight stopped before its end"))
+                    match (failed, ended) {
+                        (Some(e), _) => Err(e),
+                        (None, false) => {
+                            Err(std::io::Error::other("the flight stopped before its end"))
+                        }
+                        (None, true) => w.flush(),
                     }
-                    (None, true) => w.flush(),
-                }
-            });
+                },
+                old_files,
+            );
             // The rows the file did not take (it could not be made, or failed).
             while !ended {
                 match from_flight.recv() {
@@ -962,17 +974,20 @@ mod tests {
         let path = dir.join("trajectory.csv");
         for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
             let options = FlightOptions { dof };
-            let (f, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
+            let (f, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept, None);
             written.unwrap();
             let mut expected = Vec::new();
             write_trajectory(&mut expected, &f).unwrap();
             assert!(f.rows.len() > 3 * ROWS_PER_MESSAGE, "several hand-overs");
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(f == fly(&m, options), "{}", m.name);
-            // Without the rows: the same file, and the flight but its rows.
-            std::fs::remove_file(&path).unwrap();
-            let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
+            // Without the rows, over the file just written, its old copy deleted aside: the
+            // same file, and the flight but its rows.
+            let old_files = crate::mission_file::OldFiles::new();
+            let (g, written) =
+                fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped, Some(&old_files));
             written.unwrap();
+            old_files.finish().unwrap();
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(g.rows.is_empty(), "{}", m.name);
             // Every row completed on the flight's thread: the same file and rows.
@@ -980,7 +995,7 @@ mod tests {
             let (h, written) = fly_writing_trajectory_sharing(
                 &m,
                 options,
-                &path,
+                (&path, None),
                 WrittenRows::Kept,
                 Sharing::Always,
             );
@@ -1005,11 +1020,11 @@ mod tests {
             .join(format!("lvs-no-such-folder-{}", std::process::id()))
             .join("trajectory.csv");
         let options = FlightOptions { dof: Dof::Three };
-        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept, None);
         assert!(written.is_err());
         assert!(g == f);
         assert!(!path.exists());
-        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped, None);
         assert!(written.is_err());
         assert!(g == Flight { rows: vec![], ..f });
         assert!(!path.exists());
