@@ -162,6 +162,21 @@ impl PlanetShape {
         }
     }
 
+    /// The gradient of [`Self::surface_level`] at `r` (m⁻¹, in `r`'s axes): (2x/a², 2y/a²,
+    /// 2z/b²) on the ellipsoid, 2r/R² on a sphere, the x axis on a plane. For a root
+    /// finder's Newton steps.
+    #[inline]
+    pub fn surface_level_gradient(&self, r: &Vector3) -> Vector3 {
+        match *self {
+            Self::Wgs84 => {
+                let (a2, b2) = (wgs84::A_M * wgs84::A_M, wgs84::B_M * wgs84::B_M);
+                Vector3::new(2.0 * r.x / a2, 2.0 * r.y / a2, 2.0 * r.z / b2)
+            }
+            Self::Sphere { radius_m } => 2.0 * r / (radius_m * radius_m),
+            Self::Flat { .. } => Vector3::x(),
+        }
+    }
+
     /// The offset of `point` from `origin` in the local NED frame at `origin` (north, east,
     /// down), m: the local tangent plane of a map about `origin` (for WGS-84, pymap3d's
     /// `geodetic2ned`).
