@@ -15,7 +15,6 @@
 
 use crate::frames::{EarthRotation, Geodetic, PlanetShape, Vector3};
 use crate::model::Mission;
-use crate::orbit::OrbitalElements;
 use std::f64::consts::TAU;
 
 /// What the IIP depends on: the planet's shape, its gravitational parameter and its turn.
@@ -87,24 +86,23 @@ pub fn instantaneous_impact_point(
             v_inertial_mps: v_eci.norm(),
         });
     }
-    let el = OrbitalElements::from_state(&r_eci, &v_eci, mu, shape.equatorial_radius_m());
-    let e = el.eccentricity;
+    let arc = Arc::of(&r_eci, &v_eci, mu);
+    let e = arc.eccentricity;
     // NaN elements (a degenerate state) fail the first test.
-    let bound = e < 1.0 - RADIAL_ECCENTRICITY_MARGIN && el.semi_major_axis_m > 0.0;
+    let bound = e < 1.0 - RADIAL_ECCENTRICITY_MARGIN && arc.semi_major_axis_m > 0.0;
     if !bound {
         return None;
     }
     // The polar radius is the surface's lowest point: a perigee above it is an orbit.
     let polar_radius_m = shape.polar_radius_m();
-    if el.perigee_radius_m > polar_radius_m {
+    let p = arc.semi_latus_rectum_m;
+    let perigee_radius_m = p / (1.0 + e);
+    if perigee_radius_m > polar_radius_m {
         return None;
     }
-    let h = r_eci.cross(&v_eci);
-    let p = h.norm_squared() / mu;
     let u_r = r_eci.normalize();
-    let u_t = h.normalize().cross(&u_r);
-    let nu0 = el.true_anomaly_rad;
-    let (sin_nu0, cos_nu0) = crate::math::sin_cos(nu0);
+    let u_t = arc.h.normalize().cross(&u_r);
+    let (nu0, sin_nu0, cos_nu0) = (arc.nu0_rad, arc.sin_nu0, arc.cos_nu0);
     let at = |theta: f64| {
         let (s, c) = crate::math::sin_cos(theta);
         // cos(ν0 + θ) from the angle-sum identity: one sine-cosine an evaluation.
@@ -130,12 +128,11 @@ pub fn instantaneous_impact_point(
         (nu - nu0).rem_euclid(TAU)
     };
     let theta_hi = angle_to(polar_radius_m);
-    let theta_lo =
-        if r_eci.norm() > equatorial_radius_m && el.perigee_radius_m < equatorial_radius_m {
-            angle_to(equatorial_radius_m).min(theta_hi)
-        } else {
-            0.0
-        };
+    let theta_lo = if r_eci.norm() > equatorial_radius_m && perigee_radius_m < equatorial_radius_m {
+        angle_to(equatorial_radius_m).min(theta_hi)
+    } else {
+        0.0
+    };
     // Located on the surface level, which has the height's sign and zero without its
     // inversion.
     let below = |theta: f64| -shape.surface_level(&at(theta));
@@ -164,7 +161,7 @@ pub fn instantaneous_impact_point(
     let r_impact_eci = at(theta);
     let tof = time_of_flight_s(
         mu,
-        el.semi_major_axis_m,
+        arc.semi_major_axis_m,
         e,
         &r_eci,
         &v_eci,
@@ -172,7 +169,7 @@ pub fn instantaneous_impact_point(
     );
     let t_impact = t_s + tof;
     let r_impact_ecef = planet.earth_rotation.dcm_ecef_from_eci(t_impact) * r_impact_eci;
-    let v_impact = (mu * (2.0 / r_impact_eci.norm() - 1.0 / el.semi_major_axis_m)).sqrt();
+    let v_impact = (mu * (2.0 / r_impact_eci.norm() - 1.0 / arc.semi_major_axis_m)).sqrt();
     let mut position = shape.ecef_to_geodetic(&r_impact_ecef);
     position.alt_m = 0.0;
     Some(ImpactPoint {
@@ -180,6 +177,48 @@ pub fn instantaneous_impact_point(
         position,
         v_inertial_mps: v_impact,
     })
+}
+
+/// What the impact needs of the conic through a state: its shape and where on it the state
+/// is, without the orientation of its plane (the elements' inclination, node and perigee,
+/// [`crate::orbit::OrbitalElements`], and their arc cosines).
+struct Arc {
+    /// Specific angular momentum r × v, m²/s.
+    h: Vector3,
+    /// p = h²/μ, m.
+    semi_latus_rectum_m: f64,
+    /// a = 1 / (2/r − v²/μ), m (negative for an unbound arc).
+    semi_major_axis_m: f64,
+    eccentricity: f64,
+    /// True anomaly ν0 of the state, rad in [0, 2π), and its sine and cosine.
+    nu0_rad: f64,
+    sin_nu0: f64,
+    cos_nu0: f64,
+}
+
+impl Arc {
+    /// The arc of the inertial state `r_eci` (m), `v_eci` (m/s) about μ (m³/s²), from the
+    /// conic's polar equation: e cos ν0 = p/r − 1 and e sin ν0 = |h| (r·v) / (μ r) (the
+    /// radial speed ṙ = (μ/|h|) e sin ν), so ν0, its sine and cosine take one arc tangent
+    /// and e one square root.
+    fn of(r_eci: &Vector3, v_eci: &Vector3, mu: f64) -> Self {
+        let r = r_eci.norm();
+        let h = r_eci.cross(v_eci);
+        let h2 = h.norm_squared();
+        let p = h2 / mu;
+        let e_cos = p / r - 1.0;
+        let e_sin = h2.sqrt() * r_eci.dot(v_eci) / (mu * r);
+        let e = (e_cos * e_cos + e_sin * e_sin).sqrt();
+        Self {
+            h,
+            semi_latus_rectum_m: p,
+            semi_major_axis_m: 1.0 / (2.0 / r - v_eci.norm_squared() / mu),
+            eccentricity: e,
+            nu0_rad: crate::math::atan2(e_sin, e_cos).rem_euclid(TAU),
+            sin_nu0: e_sin / e,
+            cos_nu0: e_cos / e,
+        }
+    }
 }
 
 /// The angle (rad) in the bracket from `lo` to `hi` (each an angle and `g` there, with
@@ -267,12 +306,36 @@ mod tests {
         assert!((found - 0.25).abs() <= 2.0 * ANGLE_TOLERANCE_RAD, "{found}");
     }
 
+    /// Against the orbital elements (`orbit::OrbitalElements`, from the eccentricity
+    /// vector and arc cosines): the same conic and anomaly, climbing and descending.
+    #[test]
+    fn the_arc_is_the_orbital_elements_conic() {
+        let mu = 3.986004418e14;
+        let r = Vector3::new(6.5e6, 1.2e6, -2.0e6);
+        for v in [
+            Vector3::new(900.0, 5200.0, 1800.0),
+            Vector3::new(-1500.0, 3100.0, 700.0),
+            Vector3::new(400.0, -2500.0, 6100.0),
+        ] {
+            let arc = Arc::of(&r, &v, mu);
+            let el = crate::orbit::OrbitalElements::from_state(&r, &v, mu, 6.378137e6);
+            let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * b.abs().max(1.0);
+            assert!(close(arc.eccentricity, el.eccentricity, 1e-13), "{v:?}");
+            assert!(close(arc.semi_major_axis_m, el.semi_major_axis_m, 1e-13));
+            let perigee_m = arc.semi_latus_rectum_m / (1.0 + arc.eccentricity);
+            assert!(close(perigee_m, el.perigee_radius_m, 1e-13));
+            assert!((arc.nu0_rad - el.true_anomaly_rad).abs() < 1e-12, "{v:?}");
+            let (s, c) = el.true_anomaly_rad.sin_cos();
+            assert!((arc.sin_nu0 - s).abs() < 1e-12 && (arc.cos_nu0 - c).abs() < 1e-12);
+        }
+    }
+
     /// Oracle: the two-body equations integrated by RK4 (0.01 s steps, no rotation) from
     /// the same state until the geodetic height (WGS-84, `altitude_m`: the inversion, not
     /// the surface level) changes sign, the crossing interpolated between the two steps
-    /// (its error under 0.2 mm at these speeds). From latitudes pole to pole and in four
-    /// directions, the IIP's point and time of flight agree to 1 mm and 1 µs (0.04–0.13 mm
-    /// and 15–52 ns found).
+    /// (its error under 0.2 mm at these speeds). From latitudes pole to pole, in four
+    /// directions and at and near two apogees, the IIP's point and time of flight agree to
+    /// 1 mm and 1 µs.
     #[test]
     fn val_the_impact_point_is_where_the_integrated_arc_meets_the_ellipsoid() {
         let shape = PlanetShape::Wgs84;
@@ -286,12 +349,31 @@ mod tests {
             },
         };
         let accel = |r: &Vector3| -mu / r.norm().powi(3) * r;
-        for (lat_deg, azimuth_deg) in [(0.0, 90.0), (34.6, 195.0), (-62.0, 10.0), (88.0, 135.0)] {
+        // The last four start at an apogee of their arc or within 1 cm/s of radial speed of
+        // one, where a true anomaly taken by arc cosine (the orbital elements') loses half
+        // its digits: it put the third of them 5.6 mm off.
+        for (lat_deg, azimuth_deg, v_down_mps) in [
+            (0.0, 90.0, -1200.0),
+            (34.6, 195.0, -1200.0),
+            (-62.0, 10.0, -1200.0),
+            (88.0, 135.0, -1200.0),
+            (34.6, 195.0, 0.0),
+            (-20.0, 300.0, 0.0),
+            (34.6, 195.0, 1e-3),
+            (-20.0, 300.0, -1e-2),
+        ] {
             let g = Geodetic::from_degrees(lat_deg, 20.0, 150e3);
             let r0 = crate::frames::geodetic_to_ecef(&g);
             let c = crate::frames::dcm_ned_from_ecef(g.lat_rad, g.lon_rad);
             let (sa, ca) = f64::to_radians(azimuth_deg).sin_cos();
-            let v0 = c.transpose() * Vector3::new(2500.0 * ca, 2500.0 * sa, -1200.0);
+            let v_ned = Vector3::new(2500.0 * ca, 2500.0 * sa, v_down_mps);
+            // At an apsis the inertial velocity is perpendicular to the radius.
+            let v0 = if v_down_mps.abs() < 1.0 {
+                let v = c.transpose() * v_ned;
+                v - r0.dot(&v) / r0.norm_squared() * r0 - v_down_mps * r0.normalize()
+            } else {
+                c.transpose() * v_ned
+            };
             let iip = instantaneous_impact_point(&planet, 0.0, &r0, &v0).unwrap();
             let (mut r, mut v, mut t, h) = (r0, v0, 0.0, 0.01);
             let (r_hit, t_hit) = loop {
