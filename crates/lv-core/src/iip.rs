@@ -103,21 +103,17 @@ pub fn instantaneous_impact_point(
     let u_r = r_eci.normalize();
     let u_t = arc.h.normalize().cross(&u_r);
     let (nu0, sin_nu0, cos_nu0) = (arc.nu0_rad, arc.sin_nu0, arc.cos_nu0);
-    let at = |theta: f64| {
-        let (s, c) = crate::math::sin_cos(theta);
-        // cos(ν0 + θ) from the angle-sum identity: one sine-cosine an evaluation.
-        let r = p / (1.0 + e * (cos_nu0 * c - sin_nu0 * s));
-        r * (c * u_r + s * u_t)
-    };
-    // The point and its rate along the arc, d/dθ (r û) = r′ û + r û′ with
+    // The point an angle θ along the arc and its rate, d/dθ (r û) = r′ û + r û′ with
     // r′ = r² e sin(ν0 + θ) / p and û′ = −sin θ u_r + cos θ u_t.
     let at_with_rate = |theta: f64| {
         let (s, c) = crate::math::sin_cos(theta);
+        // cos(ν0 + θ) from the angle-sum identity: one sine-cosine an evaluation.
         let r = p / (1.0 + e * (cos_nu0 * c - sin_nu0 * s));
         let dr = r * r * e * (sin_nu0 * c + cos_nu0 * s) / p;
         let u = c * u_r + s * u_t;
         (r * u, dr * u + r * (c * u_t - s * u_r))
     };
+    let at = |theta: f64| at_with_rate(theta).0;
     // The surface lies between the polar and the equatorial radius, and on the descending
     // branch the arc's radius falls: the impact lies between the arc's crossings of those
     // two spheres, r = p / (1 + e cos ν) at cos ν = (p/R − 1)/e with ν in (π, 2π). The

@@ -444,7 +444,8 @@ pub fn fly_writing_trajectory(
     fly_writing_trajectory_sharing(
         mission,
         options,
-        (path, old_files),
+        path,
+        old_files,
         rows_after,
         Sharing::AsAhead,
     )
@@ -464,7 +465,8 @@ enum Sharing {
 fn fly_writing_trajectory_sharing(
     mission: &Mission,
     options: lv_core::flight::FlightOptions,
-    (path, old_files): (&std::path::Path, Option<&crate::mission_file::OldFiles>),
+    path: &std::path::Path,
+    old_files: Option<&crate::mission_file::OldFiles>,
     rows_after: WrittenRows,
     sharing: Sharing,
 ) -> (Flight, std::io::Result<()>) {
@@ -995,7 +997,8 @@ mod tests {
             let (h, written) = fly_writing_trajectory_sharing(
                 &m,
                 options,
-                (&path, None),
+                &path,
+                None,
                 WrittenRows::Kept,
                 Sharing::Always,
             );

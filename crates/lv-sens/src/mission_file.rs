@@ -68,6 +68,11 @@ pub fn write_atomically_with(
         )
     })?;
     let tmp = dir.join(format!(".{}.partial", name.to_string_lossy()));
+    if let Some(old) = old_files {
+        // An earlier write of this path may still be deleting its old file under the
+        // temporary name this one is about to take.
+        old.wait_for(&tmp)?;
+    }
     let result = (|| -> std::io::Result<()> {
         let mut file =
             std::io::BufWriter::with_capacity(WRITE_BUFFER_BYTES, std::fs::File::create(&tmp)?);
@@ -86,7 +91,8 @@ pub fn write_atomically_with(
 /// dropped, errors then ignored), so that none is left behind under its temporary name.
 #[derive(Debug, Default)]
 pub struct OldFiles {
-    deletions: std::sync::Mutex<Vec<std::thread::JoinHandle<std::io::Result<()>>>>,
+    /// Each deletion's path and thread.
+    deletions: std::sync::Mutex<Vec<(PathBuf, std::thread::JoinHandle<std::io::Result<()>>)>>,
 }
 
 impl OldFiles {
@@ -97,11 +103,10 @@ impl OldFiles {
 
     /// Deletes `path` on a thread of its own (at once, where no thread can be started).
     fn delete(&self, path: PathBuf) -> std::io::Result<()> {
-        let mut deletions = self.deletions.lock().unwrap_or_else(|e| e.into_inner());
         let target = path.clone();
         match std::thread::Builder::new().spawn(move || std::fs::remove_file(&target)) {
             Ok(handle) => {
-                deletions.push(handle);
+                self.pending().push((path, handle));
                 Ok(())
             }
             Err(_) => std::fs::remove_file(&path),
@@ -110,14 +115,30 @@ impl OldFiles {
 
     /// Waits for every deletion; the first that failed is the error.
     pub fn finish(self) -> std::io::Result<()> {
-        self.join_all()
+        self.join_where(|_| true)
     }
 
-    fn join_all(&self) -> std::io::Result<()> {
-        let deletions =
-            std::mem::take(&mut *self.deletions.lock().unwrap_or_else(|e| e.into_inner()));
+    /// Waits for the deletions of `path`, if any.
+    fn wait_for(&self, path: &Path) -> std::io::Result<()> {
+        self.join_where(|p| p == path)
+    }
+
+    fn pending(
+        &self,
+    ) -> std::sync::MutexGuard<'_, Vec<(PathBuf, std::thread::JoinHandle<std::io::Result<()>>)>>
+    {
+        self.deletions.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Waits for the deletions whose path `chosen` picks; the first that failed is the
+    /// error.
+    fn join_where(&self, chosen: impl Fn(&Path) -> bool) -> std::io::Result<()> {
+        let (picked, kept): (Vec<_>, Vec<_>) = std::mem::take(&mut *self.pending())
+            .into_iter()
+            .partition(|(p, _)| chosen(p));
+        self.pending().extend(kept);
         let mut first = Ok(());
-        for handle in deletions {
+        for (_, handle) in picked {
             let done = handle
                 .join()
                 .unwrap_or_else(|_| Err(std::io::Error::other("a deletion panicked")));
@@ -131,7 +152,7 @@ impl OldFiles {
 
 impl Drop for OldFiles {
     fn drop(&mut self) {
-        let _ = self.join_all();
+        let _ = self.join_where(|_| true);
     }
 }
 
@@ -267,6 +288,15 @@ mod tests {
             )
             .unwrap();
             assert_eq!(std::fs::read_to_string(dir.join(name)).unwrap(), text);
+        }
+        // The same path again at once: its earlier old file is still being deleted under
+        // the temporary name this write takes.
+        for round in 0..3 {
+            let text = format!("round {round}\n").repeat(10_000);
+            let path = dir.join(names[0]);
+            write_atomically_with(&path, |w| w.write_all(text.as_bytes()), Some(&old_files))
+                .unwrap();
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
         }
         old_files.finish().unwrap();
         let mut expected = names.map(String::from).to_vec();
