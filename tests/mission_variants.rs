@@ -96,6 +96,7 @@ fn a_base_that_cannot_be_used_is_refused_with_its_reason() {
         assert_eq!(e.key_path, "base", "{text}");
         assert!(e.reason.contains(reason), "{text}: {}", e.reason);
     }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

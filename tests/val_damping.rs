@@ -48,10 +48,12 @@ fn val_pitch_damping_decays_the_rate_exponentially() {
         }
     }
     std::fs::write(dir.join("zero.csv"), zero).unwrap();
-    let m = MissionDocument::from_toml_str(MISSION, "damping.toml", FileSource::Directory(dir))
-        .unwrap()
-        .build()
-        .unwrap();
+    let m =
+        MissionDocument::from_toml_str(MISSION, "damping.toml", FileSource::Directory(dir.clone()))
+            .unwrap()
+            .build()
+            .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
     let f = fly(&m, FlightOptions { dof: Dof::Six });
     assert_eq!(f.status.name(), "ended", "{:?}", f.status);
     let first = &f.rows[0];

@@ -66,7 +66,10 @@ interval_s = 1.0
 }
 
 fn fly_text(text: &str) -> lv_core::flight::Flight {
-    let dir = std::env::temp_dir().join(format!("lvs-jet-damping-{}", std::process::id()));
+    // A folder per call: the tests of this file run on threads of one process.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("lvs-jet-damping-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Constant cg and inertia while the propellant drains: no dJ/dt of the core.
     std::fs::write(
@@ -78,10 +81,11 @@ fn fly_text(text: &str) -> lv_core::flight::Flight {
         ),
     )
     .unwrap();
-    let m = MissionDocument::from_toml_str(text, "jet.toml", FileSource::Directory(dir))
+    let m = MissionDocument::from_toml_str(text, "jet.toml", FileSource::Directory(dir.clone()))
         .unwrap()
         .build()
         .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
     let f = fly(&m, FlightOptions { dof: Dof::Six });
     assert_eq!(f.status.name(), "ended", "{:?}", f.status);
     f

@@ -155,10 +155,15 @@ fn val_case_7_needs_the_drag_along_the_air_relative_velocity() {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("atmos_07_aero.csv"), table).unwrap();
         let text = std::fs::read_to_string(nesc_dir().join("atmos_07.toml")).unwrap();
-        let m = MissionDocument::from_toml_str(&text, "atmos_07.toml", FileSource::Directory(dir))
-            .unwrap()
-            .build()
-            .unwrap();
+        let m = MissionDocument::from_toml_str(
+            &text,
+            "atmos_07.toml",
+            FileSource::Directory(dir.clone()),
+        )
+        .unwrap()
+        .build()
+        .unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
         let f = fly(&m, FlightOptions { dof: Dof::Six });
         assert_eq!(f.rows.last().unwrap().t_s, 30.0);
         east_mps(&f, f.rows.len() - 1)

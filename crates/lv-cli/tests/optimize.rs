@@ -5,18 +5,18 @@
 
 mod common;
 
-use common::{lvs, missions_dir, temp_dir};
+use common::{lvs, missions_dir, temp_dir, ScratchDir};
 use std::path::PathBuf;
 
 /// The Delta III benchmark with `from` replaced by `to` in its text, written to a folder of
 /// its own (it names no tables).
-fn delta3_variant(name: &str, from: &str, to: &str) -> PathBuf {
+fn delta3_variant(name: &str, from: &str, to: &str) -> (ScratchDir, PathBuf) {
     let text = std::fs::read_to_string(missions_dir().join("benchmarks/delta3_gto.toml")).unwrap();
     assert!(text.contains(from), "{from:?} is not in the file");
     let dir = temp_dir(name);
     let path = dir.join("delta3.toml");
     std::fs::write(&path, text.replace(from, to)).unwrap();
-    path
+    (dir, path)
 }
 
 #[test]
@@ -63,7 +63,7 @@ fn bad_optimization_entries_are_exit_2_with_their_key_paths_and_write_nothing() 
         ),
     ];
     for (k, (from, to, key)) in cases.into_iter().enumerate() {
-        let path = delta3_variant(&format!("optimize-bad-{k}"), from, to);
+        let (_dir, path) = delta3_variant(&format!("optimize-bad-{k}"), from, to);
         let tuned = path.with_file_name("tuned.toml");
         let out = lvs(&[
             "optimize",
@@ -82,7 +82,7 @@ fn bad_optimization_entries_are_exit_2_with_their_key_paths_and_write_nothing() 
 fn an_optimization_out_of_flights_is_exit_1_naming_what_is_not_met_and_writes_the_best_point() {
     // An inclination below the launch latitude cannot be reached (the plane of a launch
     // from 28.5 deg inclines at least 28.5 deg); 90 flights are one gradient and a step.
-    let path = delta3_variant(
+    let (_dir, path) = delta3_variant(
         "optimize-infeasible",
         "inclination_deg = { value = 28.5, tolerance = 0.01 }",
         "inclination_deg = { value = 20.0, tolerance = 0.01 }",

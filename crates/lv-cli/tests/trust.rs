@@ -5,15 +5,15 @@
 
 mod common;
 
-use common::{default_text, lvs_in, missions_dir, temp_dir};
+use common::{default_text, lvs_in, missions_dir, temp_dir, ScratchDir};
 use std::path::{Path, PathBuf};
 
 /// Writes `text` as `name.toml` in a fresh folder and returns its path.
-fn write_mission(name: &str, text: &str) -> PathBuf {
+fn write_mission(name: &str, text: &str) -> (ScratchDir, PathBuf) {
     let dir = temp_dir(name);
     let file = dir.join(format!("{name}.toml"));
     std::fs::write(&file, text).unwrap();
-    file
+    (dir, file)
 }
 
 fn code_and_stderr(cwd: &Path, args: &[&str]) -> (Option<i32>, String) {
@@ -53,7 +53,7 @@ fn a_vehicle_with_more_stages_than_before_flies_without_a_panic() {
     }
     doc["vehicle"].as_table_mut().unwrap()["stage"] = toml::Value::Array(stage_list);
     doc["flight"].as_table_mut().unwrap()["ignition"] = toml::Value::Array(ignition_list);
-    let file = write_mission("twelve-stages", &toml::to_string(&doc).unwrap());
+    let (_dir, file) = write_mission("twelve-stages", &toml::to_string(&doc).unwrap());
     let cwd = file.parent().unwrap();
     let (code, err) = code_and_stderr(cwd, &["check", file.to_str().unwrap()]);
     assert_eq!(code, Some(0), "{err}");
@@ -90,7 +90,7 @@ fn settings_that_would_make_a_run_unbounded_are_bad_input() {
     ] {
         let text = default_text();
         assert!(text.contains(replace));
-        let file = write_mission("unbounded", &text.replacen(replace, with, 1));
+        let (_dir, file) = write_mission("unbounded", &text.replacen(replace, with, 1));
         let cwd = file.parent().unwrap();
         for cmd in ["check", "run"] {
             let (code, err) = code_and_stderr(cwd, &[cmd, file.to_str().unwrap()]);
@@ -103,7 +103,7 @@ fn settings_that_would_make_a_run_unbounded_are_bad_input() {
         );
     }
     // A flight that runs out of steps ends, diverged, with the key path that bounds it.
-    let file = write_mission(
+    let (_dir, file) = write_mission(
         "few-steps",
         &default_text().replacen(
             "max_time_s = 3600.0",
@@ -196,7 +196,7 @@ fn every_table_of_every_mission_rejects_an_unknown_key() {
             let shown = path_text(&path);
             let mut mutant = value.clone();
             table_mut(&mut mutant, &path).insert("zz_not_a_key".into(), toml::Value::Integer(1));
-            let file = write_mission("unknown-key", &toml::to_string(&mutant).unwrap());
+            let (_dir, file) = write_mission("unknown-key", &toml::to_string(&mutant).unwrap());
             let (code, err) =
                 code_and_stderr(file.parent().unwrap(), &["check", file.to_str().unwrap()]);
             assert_eq!(
