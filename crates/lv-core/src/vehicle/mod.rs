@@ -41,9 +41,64 @@ pub(crate) fn first_non_increasing(xs: &[f64]) -> Option<usize> {
 /// Index `i` of the interval `[axis[i], axis[i + 1]]` that holds `x` on a strictly
 /// increasing axis of two or more nodes, clamped to the first and last intervals.
 pub(crate) fn interval_index(axis: &[f64], x: f64) -> usize {
-    let n = axis.len();
-    // The count of interior nodes at or below `x`, which on an increasing axis is the
-    // binary search's partition point: counted without branches (the tables' axes have a
-    // few dozen nodes, and a search's mispredicted branches cost more than the compares).
-    axis[1..n - 1].iter().map(|&a| usize::from(x >= a)).sum()
+    let interior = &axis[1..axis.len() - 1];
+    // The count of interior nodes at or below `x` (none for NaN). On a short axis (an
+    // aerodynamic table's 9 to 22 Mach, α and β nodes) counted without branches: the
+    // compares cost less than a search's steps. On a long one (a mass or atmosphere table
+    // of hundreds of rows) the standard library's binary search, whose halving step is a
+    // conditional move: log₂ n compares, 24 ns rather than 180 ns at 915 rows on this
+    // project's machine (the two break even near 40 nodes).
+    if interior.len() <= LINEAR_SEARCH_MAX_NODES {
+        interior.iter().map(|&a| usize::from(x >= a)).sum()
+    } else {
+        interior.partition_point(|&a| a <= x)
+    }
+}
+
+/// The most interior nodes [`interval_index`] counts one by one.
+const LINEAR_SEARCH_MAX_NODES: usize = 32;
+
+#[cfg(test)]
+mod tests {
+    use super::interval_index;
+    use proptest::prelude::*;
+
+    /// The interval by its definition: the last `i` with `axis[i] <= x`, clamped to the
+    /// first and last intervals (0 for NaN).
+    fn by_definition(axis: &[f64], x: f64) -> usize {
+        let last = axis.len() - 2;
+        (1..=last).rev().find(|&i| axis[i] <= x).unwrap_or(0)
+    }
+
+    proptest! {
+        /// Both ways of finding the interval (counted on short axes, searched on long ones)
+        /// give its definition's index, at the nodes, between them, outside the axis and for
+        /// the values that are not numbers.
+        #[test]
+        fn interval_index_is_the_last_node_at_or_below(
+            steps in prop::collection::vec(1e-3f64..10.0, 1..300),
+            start in -1e3f64..1e3,
+            probe in 0usize..1000,
+            fraction in 0.0f64..1.0,
+        ) {
+            let mut axis = vec![start];
+            for s in &steps {
+                axis.push(axis.last().unwrap() + s);
+            }
+            let k = probe % axis.len();
+            let next = axis.get(k + 1).copied().unwrap_or(axis[k] + 1.0);
+            let span = axis[axis.len() - 1] - axis[0];
+            for x in [
+                axis[k],
+                axis[k] + fraction * (next - axis[k]),
+                axis[0] - 1.0 - span * fraction,
+                axis[axis.len() - 1] + 1.0 + span * fraction,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ] {
+                prop_assert_eq!(interval_index(&axis, x), by_definition(&axis, x), "x = {}", x);
+            }
+        }
+    }
 }
