@@ -67,10 +67,115 @@ pub const SHAPE_COLUMNS: [&str; 2] = ["tau", "level"];
 
 /// Reads a numeric CSV with exactly the `expected` header (lines starting with `#` are
 /// comments) into rows.
+///
+/// A plain table (no quote, lines ended by LF or CRLF, N fields on every line) is cut at
+/// its commas and line ends directly ([`read_plain_rows`]): the CSV reader's general
+/// machinery (quotes, escapes, a record built byte by byte, each field checked as UTF-8)
+/// took 18 of the nominal Minotaur-I run's 81 million instructions, for its four
+/// aerodynamic tables of 2,574 rows (the whole run now takes 71.5 million). Whatever is not
+/// plain, or wrong, goes to the CSV reader, which reads it or says what is wrong and where.
 pub(crate) fn read_rows<const N: usize>(
     text: &str,
     expected: &[&str; N],
 ) -> Result<Vec<[f64; N]>, ModelError> {
+    match read_plain_rows(text, expected) {
+        Some(rows) => Ok(rows),
+        None => read_rows_with_reader(text, expected),
+    }
+}
+
+/// [`read_rows`] of a plain table: the rows the CSV reader would read from it, or `None`
+/// where the text is not plain or not right (a quote anywhere, a carriage return other than
+/// a CRLF's, a blank line, a header other than `expected`, a line of other than N fields, a
+/// cell that is not a finite number, no data rows), which the CSV reader then reads.
+fn read_plain_rows<const N: usize>(text: &str, expected: &[&str; N]) -> Option<Vec<[f64; N]>> {
+    let bytes = text.as_bytes();
+    if bytes.contains(&b'"') {
+        return None;
+    }
+    // The text is cut at its ASCII line ends and commas by position (a `str` split's
+    // character searcher cost as much as the numbers' parsing), and each piece is still a
+    // `str`: cut at ASCII bytes, valid UTF-8 stays valid.
+    let next = |from: usize, to: usize, byte: u8| {
+        bytes[from..to]
+            .iter()
+            .position(|&b| b == byte)
+            .map_or(to, |k| from + k)
+    };
+    let mut header_seen = false;
+    // A row of N short numbers takes at least 2N bytes.
+    let mut rows = Vec::with_capacity(text.len() / (2 * N));
+    let mut line_start = 0;
+    // Each line, its end (LF, or the text's end) left out; the piece after the last line
+    // end is no line.
+    while line_start < bytes.len() {
+        let line_end = next(line_start, bytes.len(), b'\n');
+        let mut end = line_end;
+        if end > line_start && bytes[end - 1] == b'\r' {
+            end -= 1;
+        }
+        let (start, line) = (line_start, &text[line_start..end]);
+        line_start = line_end + 1;
+        if line.is_empty() {
+            // An empty line is left to the reader.
+            return None;
+        }
+        if line.starts_with('#') {
+            continue;
+        }
+        if line.contains('\r') {
+            return None;
+        }
+        // The N fields: each up to the next comma, the last up to the line's end.
+        let mut field_start = start;
+        let mut field = |k: usize| -> Option<&str> {
+            let field_end = next(field_start, end, b',');
+            let last = k + 1 == N;
+            // The last field ends the line, every other one at a comma.
+            if last != (field_end == end) {
+                return None;
+            }
+            let f = &text[field_start..field_end];
+            field_start = field_end + 1;
+            Some(f.trim_ascii())
+        };
+        if !header_seen {
+            header_seen = true;
+            for (k, name) in expected.iter().enumerate() {
+                if field(k)? != *name {
+                    return None;
+                }
+            }
+        } else {
+            let mut row = [0.0; N];
+            for (k, cell) in row.iter_mut().enumerate() {
+                let v: f64 = field(k)?.parse().ok()?;
+                if !v.is_finite() {
+                    return None;
+                }
+                *cell = v;
+            }
+            rows.push(row);
+        }
+    }
+    (!rows.is_empty()).then_some(rows)
+}
+
+/// [`read_rows`] by the CSV reader: any table it can read, and the error (with its line and
+/// column) of one it cannot.
+fn read_rows_with_reader<const N: usize>(
+    text: &str,
+    expected: &[&str; N],
+) -> Result<Vec<[f64; N]>, ModelError> {
+    // The reader (csv-core 0.1) takes a comment on a last line without a line end for a
+    // record of one field: such a text is read with its line end.
+    let ended;
+    let text = if text.is_empty() || text.ends_with('\n') {
+        text
+    } else {
+        ended = format!("{text}\n");
+        ended.as_str()
+    };
     // Fields are trimmed here, as slices, rather than by the reader (which rebuilds each
     // record to trim it), and one record is read into again and again: the four Minotaur-I
     // aerodynamic tables (550 kB) were half of a 3DOF `lvs run`.
@@ -278,6 +383,79 @@ mod tests {
     use super::*;
     use crate::frames::Vector3;
     use crate::vehicle::AeroTable;
+    use proptest::prelude::*;
+
+    /// Cells a generated table is made of: mostly numbers, now and then one that is not.
+    fn table_piece() -> impl Strategy<Value = String> {
+        prop_oneof![
+            60 => (-1e6f64..1e6, -5i32..5).prop_map(|(v, e)| format!("{}", v * 10f64.powi(e))),
+            4 => Just(" 1.5 ".to_string()),
+            4 => Just("-0".to_string()),
+            4 => Just("2e-3".to_string()),
+            1 => Just("\"3\"".to_string()),
+            1 => Just("".to_string()),
+            1 => Just("x".to_string()),
+            1 => Just("inf".to_string()),
+            1 => Just("NaN".to_string()),
+            1 => Just("1\r2".to_string()),
+        ]
+    }
+
+    /// Lines of a generated table: mostly three cells, now and then one that is not plain.
+    fn table_line() -> impl Strategy<Value = String> {
+        prop_oneof![
+            40 => prop::collection::vec(table_piece(), 3).prop_map(|f| f.join(",")),
+            1 => prop::collection::vec(table_piece(), 2).prop_map(|f| f.join(",")),
+            1 => prop::collection::vec(table_piece(), 4).prop_map(|f| f.join(",")),
+            4 => Just("# a comment, with commas".to_string()),
+            1 => Just(" # not a comment".to_string()),
+            1 => Just("".to_string()),
+            1 => Just("   ".to_string()),
+        ]
+    }
+
+    proptest! {
+        /// The plain-table reader reads what the CSV reader reads from every table it
+        /// takes, the same rows bit for bit, and leaves to it the rest (each of which the
+        /// CSV reader reads or refuses by itself): over tables of plain and not plain
+        /// lines, with LF or CRLF line ends, a header that is right or not, and a last
+        /// line with or without its end.
+        #[test]
+        fn a_plain_table_is_read_as_the_csv_reader_reads_it(
+            comments in prop::collection::vec(Just("# comment".to_string()), 0..3),
+            header in prop_oneof![
+                6 => Just("a,b,c".to_string()),
+                1 => Just(" a , b,c ".to_string()),
+                1 => Just("a,b".to_string()),
+                1 => Just("a,b,d".to_string()),
+            ],
+            body in prop::collection::vec(table_line(), 0..12),
+            crlf in any::<bool>(),
+            last_end in any::<bool>(),
+        ) {
+            let end = if crlf { "\r\n" } else { "\n" };
+            let mut lines = comments;
+            lines.push(header);
+            lines.extend(body);
+            let mut text = lines.join(end);
+            if last_end {
+                text.push_str(end);
+            }
+            let expected = ["a", "b", "c"];
+            let by_reader = read_rows_with_reader(&text, &expected);
+            if let Some(rows) = read_plain_rows(&text, &expected) {
+                let read = by_reader.expect("the CSV reader reads what the plain reader reads");
+                let bits = |r: &[[f64; 3]]| -> Vec<[u64; 3]> {
+                    r.iter().map(|row| row.map(f64::to_bits)).collect()
+                };
+                prop_assert_eq!(bits(&rows), bits(&read), "{:?}", text);
+            }
+            prop_assert_eq!(
+                read_rows(&text, &expected).map_err(|e| e.to_string()),
+                read_rows_with_reader(&text, &expected).map_err(|e| e.to_string())
+            );
+        }
+    }
 
     const AERO: &str = "# test\nmach,alpha_deg,beta_deg,ca,cy,cn,cl,cm,cln
 0.5,0,0,0.3,0,0,0,0,0
