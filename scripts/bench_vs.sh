@@ -9,7 +9,9 @@
 # 2. the criterion benches named (default: environment flight sweep; `none`: no benches),
 #    each run on REV and then on this tree, in PASSES alternating passes (default 2).
 # It prints, per item, each side's median and the median of the pairwise ratios REV / this
-# (above 1: this tree is faster); for the benches also each side's fastest pass. Timing
+# (above 1: this tree is faster); for the benches also each side's fastest pass. Where
+# valgrind is installed it also counts each whole-process case's instructions, once a side
+# (exact, whatever the noise; BENCH_VS_INSTRUCTIONS=0 leaves them out). Timing
 # noise on a shared machine is large: read the ratios, not single runs, and never put these
 # numbers in a test. On a noisy machine many short passes beat two long ones, e.g.
 #   BENCH_VS_PASSES=12 BENCH_VS_MEASURE_S=1.5 bash scripts/bench_vs.sh REV 21 flight
@@ -54,7 +56,7 @@ for m in missions/bench/*.toml; do
 done
 
 python3 - "$lvs_rev" "$lvs_here" "$runs" "$work" "$short" "${cases[@]}" <<'EOF'
-import statistics, subprocess, sys, time
+import os, re, shutil, statistics, subprocess, sys, time
 lvs_rev, lvs_here, runs, work, short = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5]
 def wall(binary, args, out):
     t0 = time.perf_counter()
@@ -73,6 +75,25 @@ for case in sys.argv[6:]:
             b.append(tb)
     ratio = statistics.median(x / y for x, y in zip(a, b))
     print(f"{name:<28} {1e3 * statistics.median(a):>12.2f} {1e3 * statistics.median(b):>10.2f} {ratio:>8.2f}")
+
+# Instructions, when valgrind is installed: each side's whole process (every thread) once
+# under cachegrind without its cache model. Exact and repeatable, whatever the machine's
+# noise, though not a time (a cache miss or a system call counts as nothing).
+if shutil.which("valgrind") and os.environ.get("BENCH_VS_INSTRUCTIONS", "1") != "0":
+    def instructions(binary, args, out):
+        done = subprocess.run(
+            ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
+             binary, *args, "--out", out],
+            check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        refs = re.search(r"I\s+refs:\s+([\d,]+)", done.stderr)
+        return int(refs.group(1).replace(",", ""))
+    print(f"\nwhole process, instructions (valgrind; {short} vs this tree)")
+    print(f"{'case':<28} {short + ' M':>12} {'this M':>10} {'ratio':>8}")
+    for case in sys.argv[6:]:
+        name, args_rev, args_here = case.split("|")
+        a = instructions(lvs_rev, args_rev.split(), f"{work}/a")
+        b = instructions(lvs_here, args_here.split(), f"{work}/b")
+        print(f"{name:<28} {a / 1e6:>12.2f} {b / 1e6:>10.2f} {a / b:>8.3f}")
 EOF
 
 [ "${benches[*]}" != none ] || exit 0
