@@ -22,17 +22,6 @@ pub fn write_atomically(
         .with_context(|| format!("writing {}", path.display()))
 }
 
-/// [`write_atomically`], the old file it replaces deleted by `old_files` on a thread of its
-/// own ([`lv_sens::mission_file::write_atomically_with`]).
-pub fn write_atomically_with(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-    old_files: &lv_sens::mission_file::OldFiles,
-) -> Result<()> {
-    lv_sens::mission_file::write_atomically_with(path, write, Some(old_files))
-        .with_context(|| format!("writing {}", path.display()))
-}
-
 /// A results JSON file (`summary.json`, `mc_summary.json`) read back as its type.
 pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     let text =

@@ -429,8 +429,7 @@ pub enum WrittenRows {
 /// until one comes back, and the rows of its last list: the work is shared out as each
 /// thread has time, whatever the thread that completes a row the same bits. The file is the bytes
 /// [`write_trajectory`] writes of the flight, put in place atomically
-/// ([`crate::mission_file::write_atomically_with`], the file it replaces deleted through
-/// `old_files` where given) once the flight has ended; a flight that
+/// ([`crate::mission_file::write_atomically`]) once the flight has ended; a flight that
 /// panics leaves no file. Returns the flight, with all its rows ([`WrittenRows::Kept`],
 /// whatever became of the file) or none ([`WrittenRows::Dropped`]), and how the writing
 /// went.
@@ -439,16 +438,8 @@ pub fn fly_writing_trajectory(
     options: lv_core::flight::FlightOptions,
     path: &std::path::Path,
     rows_after: WrittenRows,
-    old_files: Option<&crate::mission_file::OldFiles>,
 ) -> (Flight, std::io::Result<()>) {
-    fly_writing_trajectory_sharing(
-        mission,
-        options,
-        path,
-        old_files,
-        rows_after,
-        Sharing::AsAhead,
-    )
+    fly_writing_trajectory_sharing(mission, options, path, rows_after, Sharing::AsAhead)
 }
 
 /// How the flight's thread shares the completion of the rows with the writer
@@ -466,7 +457,6 @@ fn fly_writing_trajectory_sharing(
     mission: &Mission,
     options: lv_core::flight::FlightOptions,
     path: &std::path::Path,
-    old_files: Option<&crate::mission_file::OldFiles>,
     rows_after: WrittenRows,
     sharing: Sharing,
 ) -> (Flight, std::io::Result<()>) {
@@ -496,35 +486,31 @@ fn fly_writing_trajectory_sharing(
                 }
                 let _ = to_flight.send(list);
             };
-            let written = crate::mission_file::write_atomically_with(
-                path,
-                |w| {
-                    // The numbers the flight completes and the text's are over one planet.
-                    let mut text = TrajectoryText::new(planet, mission.vehicle.has_fins());
-                    let mut failed = text.header(w).err();
-                    for message in from_flight.iter() {
-                        match message {
-                            RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r, numbers| {
-                                if failed.is_none() {
-                                    failed = text.row_with_numbers(w, r, numbers).err();
-                                }
-                            }),
-                            RowsMessage::End => {
-                                ended = true;
-                                break;
+            let written = crate::mission_file::write_atomically(path, |w| {
+                // The numbers the flight completes and the text's are over one planet.
+                let mut text = TrajectoryText::new(planet, mission.vehicle.has_fins());
+                let mut failed = text.header(w).err();
+                for message in from_flight.iter() {
+                    match message {
+                        RowsMessage::Rows(list) => keep(list, &mut rows, &mut |r, numbers| {
+                            if failed.is_none() {
+                                failed = text.row_with_numbers(w, r, numbers).err();
                             }
+                        }),
+                        RowsMessage::End => {
+                            ended = true;
+                            break;
                         }
                     }
-                    match (failed, ended) {
-                        (Some(e), _) => Err(e),
-                        (None, false) => {
-                            Err(std::io::Error::other("the flight stopped before its end"))
-                        }
-                        (None, true) => w.flush(),
+                }
+                match (failed, ended) {
+                    (Some(e), _) => Err(e),
+                    (None, false) => {
+                        Err(std::io::Error::other("the flight stopped before its end"))
                     }
-                },
-                old_files,
-            );
+                    (None, true) => w.flush(),
+                }
+            });
             // The rows the file did not take (it could not be made, or failed).
             while !ended {
                 match from_flight.recv() {
@@ -976,20 +962,17 @@ mod tests {
         let path = dir.join("trajectory.csv");
         for (m, dof) in [(m, Dof::Three), (finned, Dof::Six)] {
             let options = FlightOptions { dof };
-            let (f, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept, None);
+            let (f, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
             written.unwrap();
             let mut expected = Vec::new();
             write_trajectory(&mut expected, &f).unwrap();
             assert!(f.rows.len() > 3 * ROWS_PER_MESSAGE, "several hand-overs");
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(f == fly(&m, options), "{}", m.name);
-            // Without the rows, over the file just written, its old copy deleted aside: the
-            // same file, and the flight but its rows.
-            let old_files = crate::mission_file::OldFiles::new();
-            let (g, written) =
-                fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped, Some(&old_files));
+            // Without the rows, over the file just written: the same file, and the flight
+            // but its rows.
+            let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
             written.unwrap();
-            old_files.finish().unwrap();
             assert!(std::fs::read(&path).unwrap() == expected, "{}", m.name);
             assert!(g.rows.is_empty(), "{}", m.name);
             // Every row completed on the flight's thread: the same file and rows.
@@ -998,7 +981,6 @@ mod tests {
                 &m,
                 options,
                 &path,
-                None,
                 WrittenRows::Kept,
                 Sharing::Always,
             );
@@ -1023,11 +1005,11 @@ mod tests {
             .join(format!("lvs-no-such-folder-{}", std::process::id()))
             .join("trajectory.csv");
         let options = FlightOptions { dof: Dof::Three };
-        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept, None);
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Kept);
         assert!(written.is_err());
         assert!(g == f);
         assert!(!path.exists());
-        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped, None);
+        let (g, written) = fly_writing_trajectory(&m, options, &path, WrittenRows::Dropped);
         assert!(written.is_err());
         assert!(g == Flight { rows: vec![], ..f });
         assert!(!path.exists());

@@ -45,18 +45,6 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    write_atomically_with(path, write, None)
-}
-
-/// [`write_atomically`], with the old file it replaces deleted by `old_files` (on a thread
-/// of its own, while the caller goes on) rather than before it returns: for a command that
-/// writes its outputs and has more to do (`lvs run`), where deleting a replaced
-/// 640 kB trajectory took 0.2-0.35 ms of its critical path. `None`: deleted at once.
-pub fn write_atomically_with(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-    old_files: Option<&OldFiles>,
-) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -68,17 +56,12 @@ pub fn write_atomically_with(
         )
     })?;
     let tmp = dir.join(format!(".{}.partial", name.to_string_lossy()));
-    if let Some(old) = old_files {
-        // An earlier write of this path may still be deleting its old file under the
-        // temporary name this one is about to take.
-        old.wait_for(&tmp)?;
-    }
     let result = (|| -> std::io::Result<()> {
         let mut file =
             std::io::BufWriter::with_capacity(WRITE_BUFFER_BYTES, std::fs::File::create(&tmp)?);
         write(&mut file)?;
         file.into_inner().map_err(|e| e.into_error())?;
-        put_in_place(&tmp, path, old_files)
+        put_in_place(&tmp, path)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -86,95 +69,21 @@ pub fn write_atomically_with(
     result
 }
 
-/// The old files that atomic writes replaced ([`write_atomically_with`]), each deleted on a
-/// thread of its own; all deleted once [`OldFiles::finish`] returns (or the value is
-/// dropped, errors then ignored), so that none is left behind under its temporary name.
-#[derive(Debug, Default)]
-pub struct OldFiles {
-    /// Each deletion's path and thread.
-    deletions: std::sync::Mutex<Vec<(PathBuf, std::thread::JoinHandle<std::io::Result<()>>)>>,
-}
-
-impl OldFiles {
-    /// None yet.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Deletes `path` on a thread of its own (at once, where no thread can be started).
-    fn delete(&self, path: PathBuf) -> std::io::Result<()> {
-        let target = path.clone();
-        match std::thread::Builder::new().spawn(move || std::fs::remove_file(&target)) {
-            Ok(handle) => {
-                self.pending().push((path, handle));
-                Ok(())
-            }
-            Err(_) => std::fs::remove_file(&path),
-        }
-    }
-
-    /// Waits for every deletion; the first that failed is the error.
-    pub fn finish(self) -> std::io::Result<()> {
-        self.join_where(|_| true)
-    }
-
-    /// Waits for the deletions of `path`, if any.
-    fn wait_for(&self, path: &Path) -> std::io::Result<()> {
-        self.join_where(|p| p == path)
-    }
-
-    fn pending(
-        &self,
-    ) -> std::sync::MutexGuard<'_, Vec<(PathBuf, std::thread::JoinHandle<std::io::Result<()>>)>>
-    {
-        self.deletions.lock().unwrap_or_else(|e| e.into_inner())
-    }
-
-    /// Waits for the deletions whose path `chosen` picks; the first that failed is the
-    /// error.
-    fn join_where(&self, chosen: impl Fn(&Path) -> bool) -> std::io::Result<()> {
-        let (picked, kept): (Vec<_>, Vec<_>) = std::mem::take(&mut *self.pending())
-            .into_iter()
-            .partition(|(p, _)| chosen(p));
-        self.pending().extend(kept);
-        let mut first = Ok(());
-        for (_, handle) in picked {
-            let done = handle
-                .join()
-                .unwrap_or_else(|_| Err(std::io::Error::other("a deletion panicked")));
-            if first.is_ok() {
-                first = done;
-            }
-        }
-        first
-    }
-}
-
-impl Drop for OldFiles {
-    fn drop(&mut self) {
-        let _ = self.join_where(|_| true);
-    }
-}
-
 /// Puts the complete file `tmp` at `path`, atomically: a reader of `path` sees the old file
 /// whole or the new one whole, never neither. Over an existing file this exchanges the two
-/// (Linux's `renameat2(RENAME_EXCHANGE)`) and deletes the old one from `tmp` (through
-/// `old_files` where given), rather than renaming over it: ext4 starts writing a file
-/// renamed over another to the disk at once (its `auto_da_alloc` heuristic), which took
-/// 0.3-0.8 ms for a 640 kB trajectory, a tenth of a short run's wall time; the exchange
-/// took 0.05 ms with the deletion. Where there is no old file, or the file system cannot
+/// (Linux's `renameat2(RENAME_EXCHANGE)`) and deletes the old one from `tmp`, rather than
+/// renaming over it: ext4 starts writing a file renamed over another to the disk at once
+/// (its `auto_da_alloc` heuristic), which took 0.3-0.8 ms for a 640 kB trajectory, a tenth
+/// of a short run's wall time; the exchange took 0.05 ms with the deletion. (Deleting the
+/// old file on a thread of its own was tried and measured slower: the thread's start cost
+/// more than the deletion.) Where there is no old file, or the file system cannot
 /// exchange, a plain rename.
-fn put_in_place(tmp: &Path, path: &Path, old_files: Option<&OldFiles>) -> std::io::Result<()> {
+fn put_in_place(tmp: &Path, path: &Path) -> std::io::Result<()> {
     #[cfg(target_os = "linux")]
     if exchange(tmp, path).is_ok() {
         // `tmp` now holds the old file.
-        return match old_files {
-            Some(old) => old.delete(tmp.to_path_buf()),
-            None => std::fs::remove_file(tmp),
-        };
+        return std::fs::remove_file(tmp);
     }
-    #[cfg(not(target_os = "linux"))]
-    let _ = old_files;
     std::fs::rename(tmp, path)
 }
 
@@ -268,40 +177,6 @@ mod tests {
         write_atomically(&path, |w| w.write_all(b"short\n")).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"short\n");
         assert_eq!(names_in(&dir), ["trajectory.csv"]);
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn old_files_deleted_aside_are_all_gone_once_finished() {
-        let dir = fresh_folder("atomic-deferred");
-        let names = ["trajectory.csv", "impacts.csv", "summary.json"];
-        for name in names {
-            write_atomically(&dir.join(name), |w| w.write_all(b"old\n")).unwrap();
-        }
-        let old_files = OldFiles::new();
-        for name in names {
-            let text = format!("new {name}\n").repeat(10_000);
-            write_atomically_with(
-                &dir.join(name),
-                |w| w.write_all(text.as_bytes()),
-                Some(&old_files),
-            )
-            .unwrap();
-            assert_eq!(std::fs::read_to_string(dir.join(name)).unwrap(), text);
-        }
-        // The same path again at once: its earlier old file is still being deleted under
-        // the temporary name this write takes.
-        for round in 0..3 {
-            let text = format!("round {round}\n").repeat(10_000);
-            let path = dir.join(names[0]);
-            write_atomically_with(&path, |w| w.write_all(text.as_bytes()), Some(&old_files))
-                .unwrap();
-            assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
-        }
-        old_files.finish().unwrap();
-        let mut expected = names.map(String::from).to_vec();
-        expected.sort();
-        assert_eq!(names_in(&dir), expected);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

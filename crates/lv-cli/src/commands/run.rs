@@ -1,6 +1,6 @@
 //! `lvs run`: fly a mission and write `trajectory.csv` and `summary.json`.
 
-use crate::output::{summary_json, write_atomically_with, write_impacts, write_trajectory};
+use crate::output::{summary_json, write_atomically, write_impacts, write_trajectory};
 use crate::BadInput;
 use anyhow::{Context, Result};
 use lv_core::dynamics::Dof;
@@ -8,7 +8,6 @@ use lv_core::flight::FlightOptions;
 use lv_core::impact::FallRows;
 use lv_core::params::Parameter;
 use lv_sens::flight_output::{falls, fly_writing_trajectory, WrittenRows};
-use lv_sens::mission_file::OldFiles;
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -57,16 +56,13 @@ pub fn run(
     std::fs::create_dir_all(out_dir)
         .map_err(|e| BadInput(format!("--out {}: {e}", out_dir.display())))?;
     // The trajectory's text is written on a second thread while the flight goes on; what
-    // follows needs the flight's events and summary, not its rows. The outputs a run
-    // replaces are deleted on threads of their own while it goes on, all before it ends.
-    let old_files = OldFiles::new();
+    // follows needs the flight's events and summary, not its rows.
     let trajectory_path = out_dir.join("trajectory.csv");
     let (flight, written) = fly_writing_trajectory(
         &mission,
         FlightOptions { dof },
         &trajectory_path,
         WrittenRows::Dropped,
-        Some(&old_files),
     );
     written.with_context(|| format!("writing {}", trajectory_path.display()))?;
     let fall_rows = if fall_trajectories {
@@ -75,38 +71,27 @@ pub fn run(
         FallRows::Ends
     };
     let falls = falls(&mission, &flight, fall_rows);
-    write_atomically_with(
-        &out_dir.join("impacts.csv"),
-        |w| Ok(write_impacts(w, &falls)?),
-        &old_files,
-    )?;
+    write_atomically(&out_dir.join("impacts.csv"), |w| {
+        Ok(write_impacts(w, &falls)?)
+    })?;
     if fall_trajectories {
         for fall in &falls {
             let f = fall.flight_in_mission_time(&mission);
-            write_atomically_with(
-                &out_dir.join(format!("fall_{}.csv", fall.body)),
-                |w| write_trajectory(w, &f),
-                &old_files,
-            )?;
+            write_atomically(&out_dir.join(format!("fall_{}.csv", fall.body)), |w| {
+                write_trajectory(w, &f)
+            })?;
         }
     }
     let summary = summary_json(&mission, &flight, &falls, dof);
-    write_atomically_with(
-        &out_dir.join("summary.json"),
-        |w| {
-            serde_json::to_writer_pretty(&mut *w, &summary)?;
-            writeln!(w)
-        },
-        &old_files,
-    )?;
+    write_atomically(&out_dir.join("summary.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &summary)?;
+        writeln!(w)
+    })?;
     // One write for the whole summary (stdout writes a line at a time: 25 system calls).
     let mut out = io::BufWriter::new(io::stdout().lock());
     print_summary(&mut out, &mission, &flight, &falls, dof, out_dir, path)?;
     out.flush()?;
     drop(out);
-    old_files
-        .finish()
-        .with_context(|| format!("deleting the outputs replaced in {}", out_dir.display()))?;
     if plot {
         super::plot::after(out_dir, mission.target.as_ref())?;
     }
