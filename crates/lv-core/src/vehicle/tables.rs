@@ -86,8 +86,8 @@ pub(crate) fn read_rows<const N: usize>(
 
 /// [`read_rows`] of a plain table: the rows the CSV reader would read from it, or `None`
 /// where the text is not plain or not right (a quote anywhere, a carriage return other than
-/// a CRLF's, a blank line, a header other than `expected`, a line of other than N fields, a
-/// cell that is not a finite number, no data rows), which the CSV reader then reads.
+/// a CRLF's, a header other than `expected`, a line of other than N fields, a cell that is
+/// not a finite number, no data rows), which the CSV reader then reads.
 fn read_plain_rows<const N: usize>(text: &str, expected: &[&str; N]) -> Option<Vec<[f64; N]>> {
     let bytes = text.as_bytes();
     if bytes.contains(&b'"') {
@@ -116,11 +116,8 @@ fn read_plain_rows<const N: usize>(text: &str, expected: &[&str; N]) -> Option<V
         }
         let (start, line) = (line_start, &text[line_start..end]);
         line_start = line_end + 1;
-        if line.is_empty() {
-            // An empty line is left to the reader.
-            return None;
-        }
-        if line.starts_with('#') {
+        // Empty lines and comments are skipped, as the reader skips them.
+        if line.is_empty() || line.starts_with('#') {
             continue;
         }
         if line.contains('\r') {
